@@ -1,0 +1,26 @@
+# granular_io: the shared contracts of FORMATS.md (profile CSV, coarse-graining
+# kernel, atomic output, command line).  No deal.II, no Eigen: the DEM links it.
+add_library(granular_io
+  io/src/profile.cpp
+  io/src/kernel.cpp
+  io/src/atomic_file.cpp
+  io/src/command_line.cpp
+  io/src/plot.cpp)
+target_include_directories(granular_io PUBLIC io/include)
+target_compile_definitions(granular_io PRIVATE
+  GRANULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRANULAR_PYTHON="${GRANULAR_PYTHON}")
+
+# fem_models: the material and the closed-form / semi-analytic layer models.
+add_library(fem_models
+  models/src/orthotropic.cpp
+  models/src/layer_model.cpp)
+target_include_directories(fem_models PUBLIC models/include)
+target_link_libraries(fem_models PUBLIC granular_io Eigen3::Eigen)
+
+# The half-space and spectral (exact periodic layer) models are added to
+# fem_models above; the deal.II finite-element layer lives in fe/ and is the
+# only part of the project that includes deal.II headers.
+if(GRANULAR_WITH_DEALII)
+  add_subdirectory(fe)
+  add_subdirectory(app)
+endif()

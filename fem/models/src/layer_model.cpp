@@ -1,0 +1,21 @@
+#include "granular/layer_model.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace granular {
+
+void BaseResponse::at_theta(double theta_deg, std::vector<double>& sigma_nn, std::vector<double>& sigma_tn) const {
+  if (!(std::abs(theta_deg) < 90.0))
+    throw std::invalid_argument("theta = " + std::to_string(theta_deg) + " deg is outside (-90, 90)");
+  const double theta = theta_deg * 3.14159265358979323846 / 180.0;
+  const double c = std::cos(theta), s = std::sin(theta);
+  sigma_nn.resize(t_over_h.size());
+  sigma_tn.resize(t_over_h.size());
+  for (std::size_t i = 0; i < t_over_h.size(); ++i) {
+    sigma_nn[i] = c * nn_normal[i] + s * nn_tangential[i];
+    sigma_tn[i] = c * tn_normal[i] + s * tn_tangential[i];
+  }
+}
+
+}  // namespace granular

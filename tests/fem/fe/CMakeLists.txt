@@ -1,0 +1,1 @@
+# placeholder: deal.II FE tests
