@@ -1,1 +1,16 @@
-# placeholder: filled in by the owner of dem/analysis
+# dem_analysis: contact stiffness matrix, linear response, microstructure
+# statistics, vibration modes, and the `dem-layer micro` / `modes` subcommands.
+# Dense eigenproblems go through LAPACK (dsyevd); on Debian liblapack.so.3 is an
+# alternative that points to OpenBLAS when libopenblas0-pthread is installed.
+find_package(LAPACK REQUIRED)
+add_library(dem_analysis
+  src/stiffness.cpp
+  src/linear_response.cpp
+  src/analysis_commands.cpp)
+target_include_directories(dem_analysis PUBLIC include)
+target_link_libraries(dem_analysis PUBLIC granular_io Eigen3::Eigen PRIVATE ${LAPACK_LIBRARIES})
+if(TARGET dem_core)
+  target_link_libraries(dem_analysis PUBLIC dem_core)
+else()
+  target_include_directories(dem_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../core/include)
+endif()
