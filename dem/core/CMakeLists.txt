@@ -1,1 +1,6 @@
-# placeholder: filled in by the owner of dem/core
+# dem_core: engine, contact law, snapshots, VTU, preparation (GG, RL).
+add_library(dem_core
+  src/contact_forces.cpp
+  src/snapshot.cpp)
+target_include_directories(dem_core PUBLIC include)
+target_link_libraries(dem_core PUBLIC granular_io Eigen3::Eigen)

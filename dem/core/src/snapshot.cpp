@@ -1,0 +1,184 @@
+#include "dem/snapshot.hpp"
+
+#include "granular/atomic_file.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace granular::dem {
+
+namespace {
+
+// Model parameters live in the header under these keys; everything else in
+// the header is Packing::meta, kept verbatim.
+const char* const model_keys[] = {"kind", "format_version", "kn", "kt_over_kn", "mu", "restitution",
+                                  "gravity", "alpha_deg", "width"};
+
+bool is_model_key(const std::string& key) {
+  for (const char* k : model_keys)
+    if (key == k) return true;
+  return false;
+}
+
+class LineReader {
+public:
+  explicit LineReader(const std::string& path) : path_(path), in_(path) {
+    if (!in_) throw std::runtime_error("cannot open snapshot '" + path + "'");
+  }
+  bool next(std::string& line) {
+    while (std::getline(in_, line)) {
+      ++number_;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (!line.empty()) return true;
+    }
+    return false;
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw std::runtime_error("snapshot '" + path_ + "' line " + std::to_string(number_) + ": " + what);
+  }
+  std::string require(const std::string& what) {
+    std::string line;
+    if (!next(line)) fail("unexpected end of file, expected " + what);
+    return line;
+  }
+
+private:
+  std::string path_;
+  std::ifstream in_;
+  long number_ = 0;
+};
+
+std::vector<double> parse_row(LineReader& reader, const std::string& line, std::size_t count) {
+  std::vector<double> v;
+  std::istringstream in(line);
+  std::string item;
+  while (in >> item) {
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (end != item.c_str() + item.size() || !std::isfinite(x)) reader.fail("'" + item + "' is not a finite number");
+    v.push_back(x);
+  }
+  if (v.size() != count)
+    reader.fail("expected " + std::to_string(count) + " numbers, found " + std::to_string(v.size()));
+  return v;
+}
+
+std::size_t parse_count(LineReader& reader, const std::string& line, const std::string& keyword) {
+  std::istringstream in(line);
+  std::string word;
+  long long n = -1;
+  if (!(in >> word >> n) || word != keyword || n < 0) reader.fail("expected '" + keyword + " COUNT'");
+  return std::size_t(n);
+}
+
+}  // namespace
+
+void write_snapshot(const std::string& path, const Packing& p) {
+  write_file_atomically(path, [&](std::ostream& out) {
+    out << "# kind: dem-packing-snapshot\n# format_version: 1\n";
+    const auto key = [&](const char* k, double v) { out << "# " << k << ": " << format_double(v) << "\n"; };
+    key("kn", p.law.kn);
+    key("kt_over_kn", p.law.kt_over_kn);
+    key("mu", p.law.mu);
+    key("restitution", p.law.restitution);
+    key("gravity", p.gravity);
+    key("alpha_deg", p.alpha_deg);
+    key("width", p.width);
+    for (const auto& [k, v] : p.meta.entries())
+      if (!is_model_key(k)) out << "# " << k << ": " << v << "\n";
+    out << "grains " << p.grains.size() << "\n";
+    out << "# id radius mass inertia x y rotation vx vy omega fixed\n";
+    for (const Grain& g : p.grains)
+      out << g.id << ' ' << format_double(g.radius) << ' ' << format_double(g.mass) << ' '
+          << format_double(g.inertia) << ' ' << format_double(g.x) << ' ' << format_double(g.y) << ' '
+          << format_double(g.rotation) << ' ' << format_double(g.vx) << ' ' << format_double(g.vy) << ' '
+          << format_double(g.omega) << ' ' << (g.fixed ? 1 : 0) << "\n";
+    out << "contacts " << p.contacts.size() << "\n";
+    out << "# id_i id_j fn ft elongation\n";
+    for (const Contact& c : p.contacts)
+      out << p.grains.at(c.i).id << ' ' << p.grains.at(c.j).id << ' ' << format_double(c.fn) << ' '
+          << format_double(c.ft) << ' ' << format_double(c.elongation) << "\n";
+  });
+}
+
+Packing read_snapshot(const std::string& path) {
+  LineReader reader(path);
+  Packing p;
+  Header header;
+  std::string line = reader.require("the header");
+  while (line[0] == '#') {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) reader.fail("header line without ':'");
+    const auto trim = [](std::string s) {
+      const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+      return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+    };
+    header.set(trim(line.substr(1, colon - 1)), trim(line.substr(colon + 1)));
+    line = reader.require("'grains COUNT'");
+  }
+  if (header.get_or("kind", "") != "dem-packing-snapshot") reader.fail("not a DEM packing snapshot (no 'kind: dem-packing-snapshot')");
+  const auto number = [&](const char* k) {
+    try {
+      return header.number(k);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("snapshot '" + path + "': " + e.what());
+    }
+  };
+  p.law.kn = number("kn");
+  p.law.kt_over_kn = number("kt_over_kn");
+  p.law.mu = number("mu");
+  p.law.restitution = number("restitution");
+  p.gravity = number("gravity");
+  p.alpha_deg = number("alpha_deg");
+  p.width = number("width");
+  if (!(p.law.kn > 0) || !(p.law.kt_over_kn >= 0) || !(p.law.mu >= 0) || !(p.law.restitution > 0) ||
+      !(p.law.restitution <= 1) || !(p.width > 0))
+    throw std::runtime_error("snapshot '" + path + "': non-physical model parameters (kn, kt_over_kn, mu, restitution, width)");
+  for (const auto& [k, v] : header.entries())
+    if (!is_model_key(k)) p.meta.set(k, v);
+
+  const std::size_t ng = parse_count(reader, line, "grains");
+  std::map<std::int64_t, std::int64_t> index_of_id;
+  p.grains.resize(ng);
+  for (std::size_t k = 0; k < ng; ++k) {
+    line = reader.require("a grain row");
+    if (line[0] == '#') {
+      --k;
+      continue;
+    }
+    const auto v = parse_row(reader, line, 11);
+    Grain& g = p.grains[k];
+    g.id = std::int64_t(v[0]);
+    g.radius = v[1];
+    g.mass = v[2];
+    g.inertia = v[3];
+    g.x = v[4];
+    g.y = v[5];
+    g.rotation = v[6];
+    g.vx = v[7];
+    g.vy = v[8];
+    g.omega = v[9];
+    g.fixed = v[10] != 0;
+    if (!(g.radius > 0) || !(g.mass > 0) || !(g.inertia > 0)) reader.fail("grain with non-positive radius, mass or inertia");
+    if (!index_of_id.emplace(g.id, std::int64_t(k)).second) reader.fail("duplicate grain id " + std::to_string(g.id));
+  }
+  const std::size_t nc = parse_count(reader, reader.require("'contacts COUNT'"), "contacts");
+  p.contacts.resize(nc);
+  for (std::size_t k = 0; k < nc; ++k) {
+    line = reader.require("a contact row");
+    if (line[0] == '#') {
+      --k;
+      continue;
+    }
+    const auto v = parse_row(reader, line, 5);
+    const auto a = index_of_id.find(std::int64_t(v[0])), b = index_of_id.find(std::int64_t(v[1]));
+    if (a == index_of_id.end() || b == index_of_id.end()) reader.fail("contact refers to an unknown grain id");
+    p.contacts[k] = {a->second, b->second, v[2], v[3], v[4]};
+  }
+  return p;
+}
+
+}  // namespace granular::dem
