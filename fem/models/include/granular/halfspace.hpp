@@ -1,0 +1,68 @@
+// The analytic response of a rotated-orthotropic half-plane to a point force on
+// its surface (Lekhnitskii; Otto, Bouchaud, Claudin, Socolar, PRE 67, 031302,
+// 2003): the stress is purely radial and falls off like 1/r; its isotropic limit
+// is Flamant's solution.  The regression reference of the layer models near the
+// load, and a standalone prediction ("--model halfspace").
+#pragma once
+
+#include "granular/layer_model.hpp"
+#include "granular/orthotropic.hpp"
+
+#include <string>
+#include <vector>
+
+namespace granular {
+
+// In-plane stress in the (t, n) frame, granular sign convention: the tensor is
+// minus the usual tension-positive one, so compression is positive.
+// Across a plane n = const, the material above pushes on the material below
+// with the force per unit length (-tn, -nn) in (t, n) components, i.e. nn
+// downward and -tn along +t.  A base profile (FORMATS.md) is therefore
+//   sigma_nn = nn,  sigma_tn = -tn   (see base_traction_tn below).
+struct PlaneStress {
+  double tt = 0, nn = 0, tn = 0;
+};
+
+// FORMATS.md profile sigma_tn (force along +t transmitted to the material
+// below a plane n = const) from the granular stress tensor.
+inline double base_traction_tn(const PlaneStress& s) { return -s.tn; }
+
+class HalfSpace {
+public:
+  // Validates the material (std::invalid_argument if not admissible).
+  explicit HalfSpace(const OrthotropicMaterial& material);
+
+  // Stress at (t, depth) with depth > 0 below the surface, for a unit surface
+  // point force at t = 0 at angle theta (FORMATS.md: F = sin(theta) t - cos(theta) n).
+  // Units: F0 = 1, lengths as given (the stress scales like 1/length).
+  PlaneStress stress(double theta_deg, double t, double depth) const;
+
+  // Radial stress amplitude: stress = radial_amplitude(theta, phi) / r along the
+  // direction e_r = (sin phi, -cos phi), phi the angle from -n toward +t
+  // (|phi| < 90 deg inside the material); compression positive.
+  double radial_amplitude(double theta_deg, double phi_rad) const;
+
+  const OrthotropicMaterial& material() const { return material_; }
+
+private:
+  OrthotropicMaterial material_;
+  double a_[3][3];          // compliance (Voigt, engineering shear) in the (t, n) frame
+  double A_[2], B_[2];      // radial amplitude = (A c + B s) / s(phi) per unit load (theta = 0, 90)
+};
+
+// The half-space as a layer model: stresses at depth depth_over_h (unit h)
+// below the loaded surface, as a base profile (sigma_nn = nn, sigma_tn = -tn).
+// The sum rules hold at every depth (over an infinite t range).
+class HalfSpaceModel : public LayerModel {
+public:
+  explicit HalfSpaceModel(double depth_over_h = 1.0);  // throws if depth <= 0 or not finite
+  BaseResponse base_response(const OrthotropicMaterial& material,
+                             const std::vector<double>& t_over_h) override;
+  std::string name() const override { return "halfspace"; }
+  double depth_over_h() const { return depth_over_h_; }
+
+private:
+  double depth_over_h_;
+};
+
+}  // namespace granular
