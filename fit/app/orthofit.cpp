@@ -1,0 +1,220 @@
+// orthofit: the orthotropic moduli (G/E1, E2/E1, nu21, tau) that reproduce
+// the stress-response profiles of one layer, with uncertainties and a figure;
+// --scan does it for every alpha subfolder of a folder.
+#include "granular/atomic_file.hpp"
+#include "granular/command_line.hpp"
+#include "granular/fit_models.hpp"
+#include "granular/fit_report.hpp"
+#include "granular/plot.hpp"
+#ifdef GRANULAR_FIT_WITH_FE
+#include "granular/fe_layer.hpp"
+#endif
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+namespace fs = std::filesystem;
+using namespace granular;
+
+namespace {
+
+struct Settings {
+  std::string model;
+  std::string json, plot, profiles_out, table;
+  bool scan = false, independent_noise = false, quiet = false;
+  unsigned long seed = 1;
+  int starts = 0, screen = 0;
+};
+
+// A scratch folder removed when it goes out of scope (figure inputs that the
+// user did not ask to keep).
+class ScratchFolder {
+public:
+  ScratchFolder() {
+    std::string pattern = (fs::temp_directory_path() / "orthofit-XXXXXX").string();
+    if (!mkdtemp(pattern.data())) throw std::runtime_error("cannot create a temporary folder in " + pattern);
+    path_ = pattern;
+  }
+  ~ScratchFolder() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const std::string& path() const { return path_; }
+
+private:
+  std::string path_;
+};
+
+struct Outcome {
+  FitRun run;
+  std::vector<Profile> fitted;
+};
+
+Outcome fit_one(const std::vector<std::string>& arguments, const Settings& s, const std::string& command) {
+  const ProfileSet data = ProfileSet::load(arguments);
+  std::cout << "input: " << data.size() << " profile(s), alpha = " << format_double(data.alpha_deg()) << " deg"
+            << (data.preparation().empty() ? "" : ", preparation " + data.preparation()) << "\n";
+  if (!data.weighted())
+    std::cout << "notice: some input has no (or zero) standard errors: uniform weights, uncertainties from the scatter\n";
+  FitRun run;
+  run.sum_rules = data.check_sum_rules();
+  print_sum_rules(std::cout, run.sum_rules);
+  for (const auto& c : run.sum_rules)
+    if (!c.ok) std::cerr << "orthofit: warning: " << c.name << " violates the sum rules (see above)\n";
+
+  FitOptions options;
+  options.seed = s.seed;
+  options.correlated_noise = !s.independent_noise;
+  // FE alone is ~100x dearer per evaluation: fewer, but still several, starts.
+  const bool fe_only = s.model == "fem";
+  options.n_starts = s.starts > 0 ? s.starts : (fe_only ? 2 : options.n_starts);
+  options.n_screen = s.screen > 0 ? s.screen : (fe_only ? 16 : options.n_screen);
+  options.n_screen = std::max(options.n_screen, options.n_starts);
+  if (!s.quiet) options.progress = [](const std::string& line) { std::cerr << "orthofit: " << line << "\n"; };
+  const OrthotropicFit fitter(options);
+
+  std::unique_ptr<ProfileMisfit> record, surrogate;
+  if (s.model == "spectral+fem") {
+    record = std::make_unique<ProfileMisfit>(data, layer_model_factory("fem"));
+    surrogate = std::make_unique<ProfileMisfit>(data, layer_model_factory("spectral"));
+    run.result = fitter.fit(*record, *surrogate);
+  } else {
+    record = std::make_unique<ProfileMisfit>(data, layer_model_factory(s.model));
+    run.result = fitter.fit(*record);
+  }
+  run.inputs = data.names();
+  run.alpha_deg = data.alpha_deg();
+  run.preparation = data.preparation();
+  run.weighted = data.weighted();
+  run.correlated_noise = options.correlated_noise;
+  run.seed = s.seed;
+  run.command = command;
+  Outcome out{run, {}};
+  out.fitted = fitted_profiles(*record, run);
+  return out;
+}
+
+void write_fitted(const std::string& folder, const std::vector<Profile>& fitted, std::vector<std::string>* paths) {
+  make_directories(folder);
+  for (const auto& p : fitted) {
+    const std::string path = (fs::path(folder) / profile_file_name(p.header.number("theta_deg"))).string();
+    write_profile(path, p);
+    if (paths) paths->push_back(path);
+  }
+}
+
+std::string title_of(const FitRun& run) {
+  return "orthofit (" + run.result.model + "), alpha = " + format_double(run.alpha_deg) + " deg: " +
+         run.result.material.describe() + ", chi2/dof = " + format_double(std::round(run.result.chi2_per_dof * 100) / 100);
+}
+
+int fit_single(const std::vector<std::string>& arguments, const Settings& s, const std::string& command) {
+  const Outcome o = fit_one(arguments, s, command);
+  print_table(std::cout, o.run);
+  if (!s.json.empty())
+    write_file_atomically(s.json, [&](std::ostream& out) {
+      write_json(out, o.run);
+      out << "\n";
+    });
+  std::vector<std::string> fitted_paths;
+  std::unique_ptr<ScratchFolder> scratch;
+  if (!s.profiles_out.empty()) write_fitted(s.profiles_out, o.fitted, &fitted_paths);
+  if (!s.plot.empty()) {
+    if (fitted_paths.empty()) {
+      scratch = std::make_unique<ScratchFolder>();
+      write_fitted(scratch->path(), o.fitted, &fitted_paths);
+    }
+    std::vector<std::string> args{s.plot};
+    args.insert(args.end(), o.run.inputs.begin(), o.run.inputs.end());
+    args.push_back("--model");
+    args.insert(args.end(), fitted_paths.begin(), fitted_paths.end());
+    args.insert(args.end(), {"--title", title_of(o.run)});
+    run_plot_script("fem/io/scripts/plot_profiles.py", args);
+  }
+  return 0;
+}
+
+int fit_scan(const std::vector<std::string>& arguments, const Settings& s, const std::string& command) {
+  if (arguments.size() != 1 || !fs::is_directory(arguments[0]))
+    throw UsageError("--scan takes one folder whose subfolders hold the profiles of one alpha each");
+  std::vector<fs::path> folders;
+  for (const auto& entry : fs::directory_iterator(arguments[0]))
+    if (entry.is_directory()) folders.push_back(entry.path());
+  std::sort(folders.begin(), folders.end());
+  if (folders.empty()) throw std::runtime_error(arguments[0] + ": no subfolders to scan");
+
+  std::vector<FitRun> runs;
+  for (const auto& folder : folders) {
+    std::cout << "== " << folder.string() << "\n";
+    const Outcome o = fit_one({folder.string()}, s, command);
+    print_table(std::cout, o.run);
+    if (!s.profiles_out.empty()) write_fitted((fs::path(s.profiles_out) / folder.filename()).string(), o.fitted, nullptr);
+    runs.push_back(o.run);
+  }
+  std::stable_sort(runs.begin(), runs.end(), [](const FitRun& a, const FitRun& b) { return a.alpha_deg < b.alpha_deg; });
+  for (std::size_t i = 1; i < runs.size(); ++i)
+    if (runs[i].alpha_deg == runs[i - 1].alpha_deg && runs[i].preparation == runs[i - 1].preparation)
+      std::cerr << "orthofit: warning: two subfolders have alpha = " << format_double(runs[i].alpha_deg) << " deg\n";
+
+  std::cout << "\n";
+  write_scan_table(std::cout, runs, command);
+  if (!s.table.empty()) write_file_atomically(s.table, [&](std::ostream& out) { write_scan_table(out, runs, command); });
+  if (!s.json.empty()) write_file_atomically(s.json, [&](std::ostream& out) { write_scan_json(out, runs, command); });
+  if (!s.plot.empty()) {
+    std::unique_ptr<ScratchFolder> scratch;
+    std::string table = s.table;
+    if (table.empty()) {
+      scratch = std::make_unique<ScratchFolder>();
+      table = scratch->path() + "/scan.csv";
+      write_file_atomically(table, [&](std::ostream& out) { write_scan_table(out, runs, command); });
+    }
+    run_plot_script("fit/scripts/plot_scan.py", {s.plot, table});
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+#ifdef GRANULAR_FIT_WITH_FE
+  MpiSession mpi(argc, argv);
+#endif
+  return run_main("orthofit", [&] {
+    Settings s;
+    s.model = fe_model_available() ? "spectral+fem" : "spectral";
+    std::vector<std::string> inputs;
+    CommandLine cli("orthofit",
+                    "Fits the orthotropic moduli G/E1, E2/E1, nu21 and tau (canonical: E2 <= E1, tau in (-90, 90])\n"
+                    "to stress-response profiles of one alpha (all theta at once): chi-square of sigma_nn and\n"
+                    "sigma_tn against the continuum model smoothed by the data's coarse-graining kernel.\n"
+                    "Global stage (seeded screening + NLopt BOBYQA multistart) with the spectral model, then the\n"
+                    "FE model of record; Gauss-Newton uncertainties.");
+    cli.positional("DIR_OR_FILES", "profile CSVs, or folders of profile_theta*.csv (--scan: one folder of alpha subfolders)",
+                   inputs);
+    cli.option("model",
+               "forward model: spectral, fem (FE alone), or spectral+fem (search with spectral, polish and report "
+               "with FE)",
+               s.model);
+    cli.option("json", "write the fit result as JSON to this file", s.json);
+    cli.option("plot", "write a PNG figure (data with error bars and the fit; --scan: parameters vs alpha)", s.plot);
+    cli.option("profiles-out", "write the fitted profiles (CSV, one per theta) into this folder", s.profiles_out);
+    cli.flag("scan", "fit every subfolder (one alpha each) of the folder given", s.scan);
+    cli.option("table", "--scan: also write the table of parameters vs alpha to this CSV", s.table);
+    cli.option("seed", "seed of the global stage's start points", s.seed);
+    cli.option("starts", "local searches of the global stage (0: 5, or 2 with --model fem)", s.starts);
+    cli.option("screen", "random materials screened for the starts (0: 48, or 16 with --model fem)", s.screen);
+    cli.flag("independent-noise", "treat data points as independent (default: noise correlated by the cg kernel)",
+             s.independent_noise);
+    cli.flag("quiet", "no progress lines on stderr", s.quiet);
+    if (!cli.parse(argc, argv)) return 0;
+    if (s.model != "spectral" && s.model != "fem" && s.model != "spectral+fem")
+      throw UsageError("--model must be spectral, fem or spectral+fem, got '" + s.model + "'");
+    if ((s.model == "fem" || s.model == "spectral+fem") && !fe_model_available())
+      throw UsageError("--model " + s.model + " needs the deal.II build (this orthofit has the spectral model only)");
+    if (s.starts < 0 || s.screen < 0) throw UsageError("--starts and --screen must be >= 0");
+    if (!s.table.empty() && !s.scan) throw UsageError("--table is for --scan");
+    return s.scan ? fit_scan(inputs, s, cli.invocation()) : fit_single(inputs, s, cli.invocation());
+  });
+}

@@ -1,0 +1,70 @@
+// bench_fit: evaluations, forward-model time per evaluation and total time of
+// a 4-parameter fit of three theta profiles (synthetic, GG-like material),
+// with the spectral model, spectral search + FE polish, and FE alone.
+#include "granular/command_line.hpp"
+#include "granular/fit_models.hpp"
+#include "granular/orthotropic_fit.hpp"
+#include "granular/synthetic_profiles.hpp"
+#ifdef GRANULAR_FIT_WITH_FE
+#include "granular/fe_layer.hpp"
+#endif
+
+#include <cstdio>
+#include <iostream>
+
+using namespace granular;
+
+namespace {
+
+void print(const char* label, const FitResult& r, const OrthotropicMaterial& truth) {
+  std::printf("%-16s %6zu evaluations  %8.3f ms/evaluation (model)  total %7.3f s  chi2/dof %.3f\n", label,
+              r.evaluations, 1e3 * r.model_seconds / double(r.evaluations), r.seconds, r.chi2_per_dof);
+  const Parameters p = parameters_of(r.material), t = parameters_of(truth);
+  for (int a = 0; a < 4; ++a)
+    std::printf("  %-11s fit %9.5f +- %8.5f   true %9.5f   (%+.2f sigma)\n", parameter_names[a], p[a],
+                r.uncertainty.error[a], t[a], (p[a] - t[a]) / r.uncertainty.error[a]);
+  if (r.has_surrogate)
+    std::printf("  spectral optimum: %s\n", r.surrogate_optimum.describe().c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+#ifdef GRANULAR_FIT_WITH_FE
+  MpiSession mpi(argc, argv);
+#endif
+  return run_main("bench_fit", [&] {
+    bool skip_fe_only = false;
+    SyntheticProfileOptions o;
+    CommandLine cli("bench_fit", "Times the orthotropic fit of three synthetic theta profiles (-60, 0, 60 deg).");
+    cli.flag("skip-fe-only", "do not run the FE-only fit", skip_fe_only);
+    cli.option("seed", "seed of the synthetic noise and of the search", o.seed);
+    if (!cli.parse(argc, argv)) return 0;
+    LayerGeometry geometry;
+    geometry.width_over_h = o.width_over_h;
+    const std::string source = fe_model_available() ? "fem" : "spectral";
+    auto generator = layer_model_factory(source)(geometry);
+    const auto profiles = make_synthetic_profiles(*generator, o, cli.invocation());
+    const ProfileSet data(profiles, {"theta-60", "theta+0", "theta+60"});
+    std::printf("data: %s synthetic, %zu points, true %s\n", source.c_str(), data.n_points(),
+                o.material.describe().c_str());
+    FitOptions options;
+    options.seed = o.seed;
+    {
+      ProfileMisfit spectral(data, layer_model_factory("spectral"));
+      print("spectral", OrthotropicFit(options).fit(spectral), o.material);
+    }
+    if (fe_model_available()) {
+      ProfileMisfit fem(data, layer_model_factory("fem")), spectral(data, layer_model_factory("spectral"));
+      print("spectral+fem", OrthotropicFit(options).fit(fem, spectral), o.material);
+      if (!skip_fe_only) {
+        FitOptions fe_options = options;
+        fe_options.n_starts = 2;
+        fe_options.n_screen = 16;
+        ProfileMisfit fem_only(data, layer_model_factory("fem"));
+        print("fem only", OrthotropicFit(fe_options).fit(fem_only), o.material);
+      }
+    }
+    return 0;
+  });
+}

@@ -1,0 +1,37 @@
+#include "granular/fit_models.hpp"
+
+#include "granular/spectral_layer.hpp"
+#ifdef GRANULAR_FIT_WITH_FE
+#include "granular/fe_layer.hpp"
+#endif
+
+#include <stdexcept>
+
+namespace granular {
+
+bool fe_model_available() {
+#ifdef GRANULAR_FIT_WITH_FE
+  return true;
+#else
+  return false;
+#endif
+}
+
+LayerModelFactory layer_model_factory(const std::string& name) {
+  if (name == "spectral")
+    return [](const LayerGeometry& g) -> std::unique_ptr<LayerModel> { return std::make_unique<SpectralLayer>(g); };
+  if (name == "fem") {
+#ifdef GRANULAR_FIT_WITH_FE
+    // Default options: the mesh adapts to the first material it sees, then
+    // stays fixed, so the model is a smooth function of the parameters.
+    return [](const LayerGeometry& g) -> std::unique_ptr<LayerModel> {
+      return std::make_unique<FiniteElementLayer>(g);
+    };
+#else
+    throw std::invalid_argument("model 'fem' needs the deal.II build (configure with -DGRANULAR_WITH_DEALII=ON)");
+#endif
+  }
+  throw std::invalid_argument("unknown model '" + name + "' (spectral or fem)");
+}
+
+}  // namespace granular

@@ -1,0 +1,130 @@
+#include "granular/misfit.hpp"
+
+#include "granular/kernel.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace granular {
+
+struct ProfileMisfit::Group {
+  LayerGeometry geometry;
+  std::vector<double> t_over_h;
+  std::vector<std::size_t> files;
+  std::unique_ptr<LayerModel> model;
+};
+
+namespace {
+bool same_geometry(const LayerGeometry& a, const LayerGeometry& b) {
+  return a.width_over_h == b.width_over_h && a.load_width_over_h == b.load_width_over_h;
+}
+bool same_kernel(const CoarseGrainingKernel& a, const CoarseGrainingKernel& b) {
+  return a.type() == b.type() && a.width() == b.width();
+}
+}  // namespace
+
+ProfileMisfit::ProfileMisfit(const ProfileSet& data, const LayerModelFactory& make_model) : data_(data) {
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    const LayerGeometry g = data.geometry(i);
+    const auto& t = data.profiles()[i].t_over_h;
+    Group* group = nullptr;
+    for (auto& candidate : groups_)
+      if (same_geometry(candidate->geometry, g) && candidate->t_over_h == t) group = candidate.get();
+    if (!group) {
+      groups_.push_back(std::make_unique<Group>());
+      group = groups_.back().get();
+      group->geometry = g;
+      group->t_over_h = t;
+      group->model = make_model(g);
+    }
+    group->files.push_back(i);
+  }
+}
+
+ProfileMisfit::~ProfileMisfit() = default;
+ProfileMisfit::ProfileMisfit(ProfileMisfit&&) noexcept = default;
+
+std::string ProfileMisfit::model_name() const { return groups_.front()->model->name(); }
+
+std::vector<std::vector<double>> ProfileMisfit::evaluate(const OrthotropicMaterial& material) {
+  ++evaluations_;
+  std::vector<std::vector<double>> out(data_.size());
+  for (const auto& group : groups_) {
+    const auto start = std::chrono::steady_clock::now();
+    const BaseResponse raw = group->model->base_response(material, group->t_over_h);
+    model_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // Smoothing is linear: smooth the two base loads once per kernel, then combine per theta.
+    BaseResponse smoothed;
+    bool have_smoothed = false;
+    CoarseGrainingKernel last(CoarseGrainingKernel::Type::none, 0.0);
+    const double dt = data_.profiles()[group->files.front()].spacing();
+    for (const std::size_t file : group->files) {
+      const auto kernel = CoarseGrainingKernel::from_header(data_.profiles()[file].header);
+      if (!have_smoothed || !same_kernel(kernel, last)) {
+        smoothed = raw;
+        smoothed.nn_normal = kernel.smooth_periodic(raw.nn_normal, dt);
+        smoothed.tn_normal = kernel.smooth_periodic(raw.tn_normal, dt);
+        smoothed.nn_tangential = kernel.smooth_periodic(raw.nn_tangential, dt);
+        smoothed.tn_tangential = kernel.smooth_periodic(raw.tn_tangential, dt);
+        last = kernel;
+        have_smoothed = true;
+      }
+      std::vector<double> nn, tn;
+      smoothed.at_theta(data_.theta_deg(file), nn, tn);
+      nn.insert(nn.end(), tn.begin(), tn.end());
+      out[file] = std::move(nn);
+    }
+  }
+  return out;
+}
+
+std::vector<double> ProfileMisfit::residuals(const OrthotropicMaterial& material) {
+  const auto model = evaluate(material);
+  std::vector<double> r;
+  r.reserve(n_residuals());
+  for (std::size_t i = 0; i < data_.size(); ++i) {
+    const Profile& p = data_.profiles()[i];
+    const std::size_t n = p.size();
+    for (std::size_t k = 0; k < n; ++k) r.push_back((model[i][k] - p.sigma_nn[k]) / data_.sigma_nn(i, k));
+    for (std::size_t k = 0; k < n; ++k) r.push_back((model[i][n + k] - p.sigma_tn[k]) / data_.sigma_tn(i, k));
+  }
+  return r;
+}
+
+double ProfileMisfit::chi2(const OrthotropicMaterial& material) {
+  double sum = 0;
+  for (double r : residuals(material)) sum += r * r;
+  return sum;
+}
+
+std::vector<Profile> ProfileMisfit::model_profiles(const OrthotropicMaterial& material) {
+  const auto model = evaluate(material);
+  std::vector<Profile> out;
+  for (std::size_t i = 0; i < data_.size(); ++i) {
+    const Profile& d = data_.profiles()[i];
+    Profile p;
+    p.header = d.header;
+    p.t_over_h = d.t_over_h;
+    const std::size_t n = d.size();
+    p.sigma_nn.assign(model[i].begin(), model[i].begin() + long(n));
+    p.sigma_tn.assign(model[i].begin() + long(n), model[i].end());
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+std::vector<double> ProfileMisfit::residual_correlation(std::size_t file) const {
+  const Profile& p = data_.profiles().at(file);
+  const std::size_t n = p.size();
+  std::vector<double> impulse(n, 0.0);
+  impulse[0] = 1.0;
+  const auto w = CoarseGrainingKernel::from_header(p.header).smooth_periodic(impulse, p.spacing());
+  std::vector<double> rho(n, 0.0);
+  for (std::size_t m = 0; m < n; ++m)
+    for (std::size_t j = 0; j < n; ++j) rho[m] += w[j] * w[(j + m) % n];
+  const double norm = rho[0];
+  for (double& x : rho) x /= norm;
+  return rho;
+}
+
+}  // namespace granular

@@ -1,0 +1,129 @@
+#include "granular/profile_set.hpp"
+
+#include "granular/kernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+namespace granular {
+
+namespace fs = std::filesystem;
+
+namespace {
+constexpr double pi = 3.14159265358979323846;
+
+bool is_profile_name(const std::string& name) {
+  return name.rfind("profile_theta", 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".csv") == 0;
+}
+
+bool all_positive(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return x > 0; });
+}
+}  // namespace
+
+std::vector<std::string> expand_profile_paths(const std::vector<std::string>& arguments) {
+  std::vector<std::string> paths;
+  for (const auto& argument : arguments) {
+    std::error_code ec;
+    if (fs::is_directory(argument, ec)) {
+      std::vector<std::string> found;
+      for (const auto& entry : fs::directory_iterator(argument))
+        if (entry.is_regular_file() && is_profile_name(entry.path().filename().string()))
+          found.push_back(entry.path().string());
+      if (found.empty()) throw std::runtime_error(argument + ": folder holds no profile_theta*.csv");
+      std::sort(found.begin(), found.end());
+      paths.insert(paths.end(), found.begin(), found.end());
+    } else if (fs::exists(argument, ec)) {
+      paths.push_back(argument);
+    } else {
+      throw std::runtime_error(argument + ": no such file or folder");
+    }
+  }
+  if (paths.empty()) throw std::runtime_error("no input profiles");
+  return paths;
+}
+
+ProfileSet ProfileSet::load(const std::vector<std::string>& arguments) {
+  const auto paths = expand_profile_paths(arguments);
+  std::vector<Profile> profiles;
+  for (const auto& path : paths) profiles.push_back(read_profile(path));
+  return ProfileSet(std::move(profiles), paths);
+}
+
+ProfileSet::ProfileSet(std::vector<Profile> profiles, std::vector<std::string> names)
+    : profiles_(std::move(profiles)), names_(std::move(names)) {
+  if (profiles_.empty()) throw std::runtime_error("no input profiles");
+  if (names_.size() != profiles_.size()) throw std::logic_error("ProfileSet: one name per profile");
+  for (std::size_t i = 0; i < profiles_.size(); ++i) {
+    const Profile& p = profiles_[i];
+    auto fail = [&](const std::string& why) { throw std::runtime_error(names_[i] + ": " + why); };
+    try {
+      const double alpha = p.header.number("alpha_deg");
+      const std::string preparation = p.header.get_or("preparation", "");
+      if (i == 0) {
+        alpha_deg_ = alpha;
+        preparation_ = preparation;
+      } else if (alpha != alpha_deg_) {
+        fail("alpha_deg = " + format_double(alpha) + " differs from " + format_double(alpha_deg_) + " in " +
+             names_[0] + " (one fit is for one alpha)");
+      } else if (preparation != preparation_) {
+        fail("preparation '" + preparation + "' differs from '" + preparation_ + "' in " + names_[0]);
+      }
+      const double theta = p.header.number("theta_deg");
+      if (!(std::abs(theta) < 90)) fail("theta_deg = " + format_double(theta) + " is outside (-90, 90)");
+      const double width = p.header.number("width_over_h");
+      if (!(width > 0)) fail("width_over_h must be > 0");
+      const double period = p.spacing() * double(p.size());
+      if (std::abs(period - width) > 1e-6 * width)
+        fail("t grid covers " + format_double(period) + " h, not the period width_over_h = " + format_double(width));
+      if (!(p.header.number_or("load_width_over_h", 0.0) >= 0)) fail("load_width_over_h must be >= 0");
+      CoarseGrainingKernel::from_header(p.header);
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      if (what.rfind(names_[i], 0) == 0) throw;
+      fail(what);
+    } catch (const std::invalid_argument& e) {
+      fail(e.what());
+    }
+    if (!p.has_errors || !all_positive(p.sigma_nn_err) || !all_positive(p.sigma_tn_err)) weighted_ = false;
+  }
+}
+
+double ProfileSet::theta_deg(std::size_t i) const { return profiles_.at(i).header.number("theta_deg"); }
+
+LayerGeometry ProfileSet::geometry(std::size_t i) const {
+  LayerGeometry g;
+  g.width_over_h = profiles_.at(i).header.number("width_over_h");
+  g.load_width_over_h = profiles_.at(i).header.number_or("load_width_over_h", 0.0);
+  return g;
+}
+
+double ProfileSet::sigma_nn(std::size_t i, std::size_t k) const { return weighted_ ? profiles_[i].sigma_nn_err[k] : 1.0; }
+double ProfileSet::sigma_tn(std::size_t i, std::size_t k) const { return weighted_ ? profiles_[i].sigma_tn_err[k] : 1.0; }
+
+std::size_t ProfileSet::n_points() const {
+  std::size_t n = 0;
+  for (const auto& p : profiles_) n += 2 * p.size();
+  return n;
+}
+
+std::vector<SumRuleCheck> ProfileSet::check_sum_rules() const {
+  std::vector<SumRuleCheck> checks;
+  for (std::size_t i = 0; i < profiles_.size(); ++i) {
+    SumRuleCheck c;
+    c.name = names_[i];
+    c.theta_deg = theta_deg(i);
+    c.integral_nn = profiles_[i].integral_nn();
+    c.integral_tn = profiles_[i].integral_tn();
+    c.expected_nn = std::cos(c.theta_deg * pi / 180);
+    c.expected_tn = std::sin(c.theta_deg * pi / 180);
+    c.ok = std::abs(c.integral_nn - c.expected_nn) <= sum_rule_tolerance &&
+           std::abs(c.integral_tn - c.expected_tn) <= sum_rule_tolerance;
+    checks.push_back(c);
+  }
+  return checks;
+}
+
+}  // namespace granular
