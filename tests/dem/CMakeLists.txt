@@ -1,1 +1,11 @@
-# placeholder: filled in by the owner of tests/dem
+# DEM tests: engine, preparation, snapshots, response, ensemble.  The
+# analysis engineer's tests (test_analysis*, test_modes*, test_micro*) build
+# into their own executable from analysis.cmake.
+file(GLOB DEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(FILTER DEM_TEST_SOURCES EXCLUDE REGEX "/test_(analysis|modes|micro)[^/]*\\.cpp$")
+add_executable(test_dem ${DEM_TEST_SOURCES})
+target_link_libraries(test_dem PRIVATE dem_core GTest::gtest_main)
+gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/analysis.cmake)
+endif()
