@@ -6,11 +6,8 @@ find_package(LAPACK REQUIRED)
 add_library(dem_analysis
   src/stiffness.cpp
   src/linear_response.cpp
+  src/modes.cpp
+  src/synthetic_packing.cpp
   src/analysis_commands.cpp)
 target_include_directories(dem_analysis PUBLIC include)
-target_link_libraries(dem_analysis PUBLIC granular_io Eigen3::Eigen PRIVATE ${LAPACK_LIBRARIES})
-if(TARGET dem_core)
-  target_link_libraries(dem_analysis PUBLIC dem_core)
-else()
-  target_include_directories(dem_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../core/include)
-endif()
+target_link_libraries(dem_analysis PUBLIC dem_core granular_io Eigen3::Eigen PRIVATE ${LAPACK_LIBRARIES})

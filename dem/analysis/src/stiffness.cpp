@@ -1,20 +1,17 @@
 #include "dem/stiffness.hpp"
 
+#include "dem/contact_forces.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 namespace granular::dem {
 
-double minimum_image(double dx, double width) {
-  if (width <= 0) return dx;
-  return dx - width * std::round(dx / width);
-}
-
 ContactGeometry contact_geometry(const Packing& packing, const Contact& contact) {
   const Grain& a = packing.grains.at(static_cast<std::size_t>(contact.i));
   const Grain& b = packing.grains.at(static_cast<std::size_t>(contact.j));
-  const double dx = minimum_image(b.x - a.x, packing.width), dy = b.y - a.y;
+  const double dx = periodic_dx(b.x - a.x, packing.width), dy = b.y - a.y;
   ContactGeometry g;
   g.r = std::hypot(dx, dy);
   if (!(g.r > 0)) throw std::runtime_error("contact " + std::to_string(a.id) + "-" + std::to_string(b.id) +

@@ -35,9 +35,6 @@ struct StiffnessOptions {
   bool symmetric() const { return !(prestress && tangential_prestress); }
 };
 
-// Shortest periodic image of dx (width <= 0: not periodic).
-double minimum_image(double dx, double width);
-
 // Contact frame: normal (nx, ny) from i to j, distance r, lever arms.
 struct ContactGeometry {
   double nx = 1, ny = 0, r = 1, l_i = 0.5, l_j = 0.5;
