@@ -167,6 +167,7 @@ TEST(Conservation, MomentumIsConservedWithoutGravityAndBase) {
     p.grains.push_back(g);
   }
   Engine e(p, {default_time_step(law, 0.64)});
+  EXPECT_GT(e.packing().contacts.size(), 10u);
   const auto momentum = [&](const Packing& q) {
     double px = 0, py = 0;
     for (const Grain& g : q.grains) px += g.mass * g.vx, py += g.mass * g.vy;
@@ -175,7 +176,6 @@ TEST(Conservation, MomentumIsConservedWithoutGravityAndBase) {
   const auto [px0, py0] = momentum(p);
   e.run(5000);
   const auto [px, py] = momentum(e.packing());
-  EXPECT_GT(e.packing().contacts.size(), 0u);
   EXPECT_NEAR(px, px0, 1e-11);
   EXPECT_NEAR(py, py0, 1e-11);
 }
@@ -183,10 +183,12 @@ TEST(Conservation, MomentumIsConservedWithoutGravityAndBase) {
 namespace {
 
 // A disc (R = 1/2, m = 1, I = m R^2/2) on a locally flat tilted surface (the top of a fixed disc
-// of radius 1000).  Returns the distance travelled along the slope in time T and the slip of
-// the contact point (v - omega R).
+// of radius 1000), released at rest.  Returns its acceleration along the slope, from the second
+// difference of its positions at T/3, 2T/3, T (after the tangential spring has loaded; positions,
+// unlike velocities, hardly feel the spring's undamped oscillation), and the slip speed of the
+// contact point (v - omega R) at T.
 struct Motion {
-  double distance, slip_speed;
+  double acceleration, slip_speed;
 };
 Motion roll_down(double alpha_deg, double mu, double T) {
   ContactLaw law;
@@ -197,11 +199,15 @@ Motion roll_down(double alpha_deg, double mu, double T) {
   const double overlap = std::cos(alpha_deg * M_PI / 180) / law.kn;
   p.grains = {disc(0, Rb, 1, 3 * Rb, -Rb, true), disc(1, 0.5, 1, 3 * Rb, 0.5 - overlap)};
   Engine e(p, {default_time_step(law, 1.0)});
-  const double x0 = e.x()[e.index_of(1)];
-  e.run(long(std::lround(T / e.dt())));
-  const Packing q = e.packing();
-  const Grain& g = q.grains[1];
-  return {g.x - x0, g.vx + g.omega * 0.5};
+  const long third = long(std::lround(T / 3 / e.dt()));
+  double x[3];
+  for (double& xk : x) {
+    e.run(third);
+    xk = e.packing().grains[1].x;
+  }
+  const Grain g = e.packing().grains[1];
+  const double h = double(third) * e.dt();
+  return {(x[2] - 2 * x[1] + x[0]) / (h * h), g.vx + g.omega * 0.5};
 }
 
 }  // namespace
@@ -214,13 +220,13 @@ TEST(Friction, DiscRollsBelowAndSlipsAboveTheCoulombThreshold) {
   for (double alpha : {10.0, 25.0, 29.5}) {
     const Motion m = roll_down(alpha, mu, T);
     const double s = std::sin(alpha * M_PI / 180);
-    EXPECT_NEAR(m.distance / (0.5 * T * T * s), 2.0 / 3.0, 2e-3) << alpha;
+    EXPECT_NEAR(m.acceleration / s, 2.0 / 3.0, 1e-3) << alpha;
     EXPECT_LT(std::abs(m.slip_speed), 1e-3) << alpha;
   }
   for (double alpha : {32.5, 40.0, 60.0}) {
     const Motion m = roll_down(alpha, mu, T);
     const double a = std::sin(alpha * M_PI / 180) - mu * std::cos(alpha * M_PI / 180);
-    EXPECT_NEAR(m.distance / (0.5 * T * T), a, 2e-3 * a) << alpha;
+    EXPECT_NEAR(m.acceleration, a, 1e-3 * a) << alpha;
     EXPECT_GT(m.slip_speed, 0.01) << alpha;
   }
 }
