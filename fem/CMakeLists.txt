@@ -13,13 +13,17 @@ target_compile_definitions(granular_io PRIVATE
 # fem_models: the material and the closed-form / semi-analytic layer models.
 add_library(fem_models
   models/src/orthotropic.cpp
-  models/src/layer_model.cpp)
+  models/src/layer_model.cpp
+  models/src/lekhnitskii.cpp
+  models/src/halfspace.cpp
+  models/src/spectral_layer.cpp)
 target_include_directories(fem_models PUBLIC models/include)
 target_link_libraries(fem_models PUBLIC granular_io Eigen3::Eigen)
 
 # The half-space and spectral (exact periodic layer) models are added to
 # fem_models above; the deal.II finite-element layer lives in fe/ and is the
 # only part of the project that includes deal.II headers.
+add_subdirectory(bench)
 if(GRANULAR_WITH_DEALII)
   add_subdirectory(fe)
   add_subdirectory(app)

@@ -36,6 +36,8 @@ public:
   // point force at t = 0 at angle theta (FORMATS.md: F = sin(theta) t - cos(theta) n).
   // Units: F0 = 1, lengths as given (the stress scales like 1/length).
   PlaneStress stress(double theta_deg, double t, double depth) const;
+  // The same for the force F = (Ft, Fn) in (t, n) components (theta = 90 deg: (1, 0)).
+  PlaneStress stress_for_force(double Ft, double Fn, double t, double depth) const;
 
   // Radial stress amplitude: stress = radial_amplitude(theta, phi) / r along the
   // direction e_r = (sin phi, -cos phi), phi the angle from -n toward +t
@@ -46,8 +48,11 @@ public:
 
 private:
   OrthotropicMaterial material_;
-  double a_[3][3];          // compliance (Voigt, engineering shear) in the (t, n) frame
-  double A_[2], B_[2];      // radial amplitude = (A c + B s) / s(phi) per unit load (theta = 0, 90)
+  Matrix3 a_;  // compliance (Voigt, engineering shear) in the (t, n) frame
+  // Radial amplitude f(e) = (a . e) / s(e); a = Ft a_tangential + Fn a_normal_up,
+  // the responses to the unit forces (1, 0) and (0, 1).
+  double a_tangential_[2], a_normal_up_[2];
+  double amplitude(double Ft, double Fn, double et, double en) const;
 };
 
 // The half-space as a layer model: stresses at depth depth_over_h (unit h)

@@ -1,0 +1,275 @@
+// Exact periodic layer, one Fourier mode exp(i k t) at a time (h = 1).
+//
+// Lekhnitskii stress function F(t + mu n) with F'' = exp(i k (t + mu n)) gives,
+// tension positive, the state vector
+//   w(mu) = [i k u, i k v, sigma_tn, sigma_nn, sigma_tt]
+//         = [a11 mu^2 - a16 mu + a12,  a12 mu - a26 + a22 / mu,  -mu,  1,  mu^2].
+// Four roots: mu1, mu2 (Im > 0, decaying with n) and their conjugates
+// (decaying with h - n).  Basis, every exponential normalised at the boundary
+// it decays from, so none exceeds 1 at any k:
+//   b1 = E1 w(mu1),   b2 = [mu1, mu2](E w)    with E = exp(i k mu n),
+//   b3 = conj-root twins of b1, b2 with exp(i k conj(mu) (n - h)).
+// [mu1, mu2] is the divided difference: it spans the same space as the second
+// root but stays finite and independent at the isotropic double root, where
+// it becomes the derivative (the generalised eigenvector); for the polynomial
+// parts it is exact algebra in S = mu1 + mu2 and P = mu1 mu2, for the
+// exponential it is E2 x phi1(x (mu1 - mu2)), x = i k n, phi1(z) = (e^z - 1)/z.
+//
+// Boundary conditions: u = v = 0 at n = 0; (sigma_tn, sigma_nn) = g_k F / L at
+// n = h (g_k = 1 for a point force, sinc(k a / 2) for a width a).  The lower
+// block at the base and the upper block at the surface are constant in k; the
+// coupling blocks are exponentially small, so the Schur complement
+//   (S_U - S_L B_L^-1 B_U) c_U = T,  c_L = -B_L^-1 B_U c_U
+// is well conditioned for every k.  The k = 0 mode is the uniform state
+// sigma_tn = F_t / L, sigma_nn = F_n / L, eps_tt = 0.  Fields are
+// k0 + 2 Re sum_m (...) exp(i k_m t).
+#include "granular/spectral_layer.hpp"
+
+#include "granular/lekhnitskii.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+namespace granular {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+constexpr double series_tolerance = 1e-13;
+using cd = std::complex<double>;
+using Mat2 = Eigen::Matrix2cd;
+
+// (e^z - 1) / z without cancellation for small z (Re z <= 0 in use: no overflow).
+cd phi1(cd z) {
+  if (z == cd(0)) return 1.0;
+  const double a = z.real(), b = z.imag();
+  const double s = std::sin(0.5 * b);
+  const cd expm1(std::expm1(a) * std::cos(b) - 2.0 * s * s, std::exp(a) * std::sin(b));
+  return expm1 / z;
+}
+
+double sinc(double x) { return x == 0.0 ? 1.0 : std::sin(x) / x; }
+
+struct State {  // i k u, i k v, sigma_tn, sigma_nn, sigma_tt (tension positive)
+  std::array<cd, 5> c{};
+};
+
+State conj(const State& s) {
+  State r;
+  for (int i = 0; i < 5; ++i) r.c[i] = std::conj(s.c[i]);
+  return r;
+}
+
+// exp(i k mu1 y), exp(i k mu2 y) and their divided difference, y >= 0.
+struct WaveFactors {
+  cd e1, e2, divided;
+};
+
+// One material's modes: roots, state vectors and the constant blocks.
+class LayerWaves {
+public:
+  explicit LayerWaves(const OrthotropicMaterial& material) {
+    material.validate();
+    a_ = material.compliance_voigt();
+    roots_ = lekhnitskii_roots(a_);
+    const cd mu1 = roots_.mu1, mu2 = roots_.mu2, S = roots_.sum, P = roots_.product;
+    w1_ = state(mu1);
+    w2_ = state(mu2);
+    dw_.c = {a_[0][0] * S - a_[0][2], a_[0][1] - a_[1][1] / P, -1.0, 0.0, S};
+    // Base rows (u, v) of b1, b2 at n = 0 and surface rows (tn, nn) of b3, b4 at n = h.
+    base_lower_ << w1_.c[0], dw_.c[0], w1_.c[1], dw_.c[1];
+    base_lower_inverse_ = base_lower_.inverse();
+    surface_upper_ << std::conj(w1_.c[2]), std::conj(dw_.c[2]), std::conj(w1_.c[3]), std::conj(dw_.c[3]);
+    traction_lower_ << w1_.c[2], dw_.c[2], w1_.c[3], dw_.c[3];
+  }
+
+  // Slowest decay rate of the basis with k y: exp(-k y Im mu2).
+  double decay_rate() const { return roots_.mu2.imag(); }
+  const Matrix3& compliance() const { return a_; }
+
+  WaveFactors wave(double k, double y) const {
+    const cd x(0.0, k * y);
+    const cd e2 = std::exp(x * roots_.mu2);
+    return {std::exp(x * roots_.mu1), e2, e2 * x * phi1(x * (roots_.mu1 - roots_.mu2))};
+  }
+
+  // Basis amplitudes (lower c1, c2; upper c3, c4; one column per load) for the
+  // surface traction amplitudes `traction` (rows tn, nn; one column per load).
+  struct Amplitudes {
+    Mat2 lower, upper;
+  };
+  Amplitudes solve(double k, const Mat2& traction, WaveFactors& at_h) const {
+    at_h = wave(k, 1.0);
+    const State b3 = upper_state(at_h, 0), b4 = upper_state(at_h, 1);
+    const State b1 = lower_state(at_h, 0), b2 = lower_state(at_h, 1);
+    Mat2 base_upper, surface_lower;
+    base_upper << b3.c[0], b4.c[0], b3.c[1], b4.c[1];
+    surface_lower << b1.c[2], b2.c[2], b1.c[3], b2.c[3];
+    const Mat2 coupling = base_lower_inverse_ * base_upper;
+    Amplitudes amplitudes;
+    amplitudes.upper = (surface_upper_ - surface_lower * coupling).inverse() * traction;
+    amplitudes.lower = -coupling * amplitudes.upper;
+    return amplitudes;
+  }
+
+  // Base tractions (rows tn, nn, tension positive) from the amplitudes.
+  Mat2 base_traction(const Amplitudes& amplitudes, const WaveFactors& at_h) const {
+    const State b3 = upper_state(at_h, 0), b4 = upper_state(at_h, 1);
+    Mat2 traction_upper;
+    traction_upper << b3.c[2], b4.c[2], b3.c[3], b4.c[3];
+    return traction_lower_ * amplitudes.lower + traction_upper * amplitudes.upper;
+  }
+
+  // Full state at height n, one load (column `load` of the amplitudes).
+  State state_at(double k, double n, const Amplitudes& amplitudes, int load) const {
+    const WaveFactors lower = wave(k, n), upper = wave(k, 1.0 - n);
+    const std::array<State, 4> b{lower_state(lower, 0), lower_state(lower, 1), conj(lower_state(upper, 0)),
+                                 conj(lower_state(upper, 1))};
+    const std::array<cd, 4> c{amplitudes.lower(0, load), amplitudes.lower(1, load), amplitudes.upper(0, load),
+                              amplitudes.upper(1, load)};
+    State s;
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 5; ++i) s.c[i] += c[j] * b[j].c[i];
+    return s;
+  }
+
+private:
+  Matrix3 a_;
+  LekhnitskiiRoots roots_;
+  State w1_, w2_, dw_;  // w(mu1), w(mu2), [mu1, mu2] w
+  Mat2 base_lower_, base_lower_inverse_, surface_upper_, traction_lower_;
+
+  State state(cd mu) const {
+    State s;
+    s.c = {a_[0][0] * mu * mu - a_[0][2] * mu + a_[0][1], a_[0][1] * mu - a_[1][2] + a_[1][1] / mu, -mu, 1.0, mu * mu};
+    return s;
+  }
+  // b1 (which = 0) or b2 (which = 1) for the wave factors at height y.
+  State lower_state(const WaveFactors& f, int which) const {
+    State s;
+    for (int i = 0; i < 5; ++i)
+      s.c[i] = which == 0 ? f.e1 * w1_.c[i] : f.e1 * dw_.c[i] + f.divided * w2_.c[i];
+    return s;
+  }
+  // b3, b4 at n = 0: the conjugate-root twins of b1, b2 at distance h.
+  State upper_state(const WaveFactors& at_h, int which) const { return conj(lower_state(at_h, which)); }
+};
+
+// Surface traction amplitudes of mode k for the two unit loads (columns:
+// theta = 0, F = (0, -1); theta = 90 deg, F = (1, 0)); rows tn, nn.
+Mat2 unit_load_traction(double k, double width, double load_width) {
+  const double g = sinc(0.5 * k * load_width) / width;
+  Mat2 t;
+  t << 0.0, g, -g, 0.0;
+  return t;
+}
+
+}  // namespace
+
+SpectralLayer::SpectralLayer(LayerGeometry geometry, int n_modes) : geometry_(geometry), n_modes_(n_modes) {
+  if (!(geometry.width_over_h > 0) || !std::isfinite(geometry.width_over_h))
+    throw std::invalid_argument("layer width L/h must be > 0");
+  if (!(geometry.load_width_over_h >= 0) || !std::isfinite(geometry.load_width_over_h))
+    throw std::invalid_argument("load width a/h must be >= 0");
+  if (geometry.load_width_over_h >= geometry.width_over_h)
+    throw std::invalid_argument("load width a/h must be smaller than the layer width L/h");
+  if (n_modes < 0) throw std::invalid_argument("number of Fourier modes must be >= 0 (0 = automatic)");
+}
+
+BaseResponse SpectralLayer::base_response(const OrthotropicMaterial& material, const std::vector<double>& t_over_h) {
+  const LayerWaves waves(material);
+  const double L = geometry_.width_over_h;
+  // Per mode: base coefficients of sigma_nn and sigma_tn (FORMATS.md signs) for the two loads.
+  std::vector<std::array<cd, 4>> coefficients;
+  const double ratio = std::exp(-2.0 * pi * waves.decay_rate() / L);  // per-mode decay at the base
+  const int min_modes = static_cast<int>(std::ceil(3.0 * L / (2.0 * pi * waves.decay_rate())));
+  int below = 0;
+  for (int m = 1; n_modes_ > 0 ? m <= n_modes_ : m <= max_auto_modes; ++m) {
+    const double k = 2.0 * pi * m / L;
+    WaveFactors at_h;
+    const auto amplitudes = waves.solve(k, unit_load_traction(k, L, geometry_.load_width_over_h), at_h);
+    const Mat2 traction = waves.base_traction(amplitudes, at_h);
+    coefficients.push_back({-traction(1, 0), traction(0, 0), -traction(1, 1), traction(0, 1)});
+    if (n_modes_ == 0 && m >= min_modes) {
+      double largest = 0;
+      for (const cd& c : coefficients.back()) largest = std::max(largest, std::abs(c));
+      below = 2.0 * largest / (1.0 - ratio) < series_tolerance ? below + 1 : 0;
+      if (below == 2) break;
+    }
+  }
+  modes_used_ = static_cast<int>(coefficients.size());
+
+  BaseResponse response;
+  response.t_over_h = t_over_h;
+  const std::size_t n_points = t_over_h.size();
+  // Uniform k = 0 state: sigma_nn = cos(theta) / L, sigma_tn = sin(theta) / L.
+  std::vector<double> nn0(n_points, 1.0 / L), tn0(n_points, 0.0), nn90(n_points, 0.0), tn90(n_points, 1.0 / L);
+  // exp(i k_m t) by the recurrence z^m, z = exp(2 pi i t / L), vectorised over the points.
+  std::vector<double> zr(n_points), zi(n_points), wr(n_points), wi(n_points);
+  for (std::size_t j = 0; j < n_points; ++j) {
+    zr[j] = wr[j] = std::cos(2.0 * pi * t_over_h[j] / L);
+    zi[j] = wi[j] = std::sin(2.0 * pi * t_over_h[j] / L);
+  }
+  for (const auto& c : coefficients) {
+    const double c0r = 2 * c[0].real(), c0i = 2 * c[0].imag(), c1r = 2 * c[1].real(), c1i = 2 * c[1].imag();
+    const double c2r = 2 * c[2].real(), c2i = 2 * c[2].imag(), c3r = 2 * c[3].real(), c3i = 2 * c[3].imag();
+    for (std::size_t j = 0; j < n_points; ++j) {
+      nn0[j] += c0r * wr[j] - c0i * wi[j];
+      tn0[j] += c1r * wr[j] - c1i * wi[j];
+      nn90[j] += c2r * wr[j] - c2i * wi[j];
+      tn90[j] += c3r * wr[j] - c3i * wi[j];
+      const double r = wr[j] * zr[j] - wi[j] * zi[j];
+      wi[j] = wr[j] * zi[j] + wi[j] * zr[j];
+      wr[j] = r;
+    }
+  }
+  response.nn_normal = std::move(nn0);
+  response.tn_normal = std::move(tn0);
+  response.nn_tangential = std::move(nn90);
+  response.tn_tangential = std::move(tn90);
+  return response;
+}
+
+PlaneStress SpectralLayer::stress(const OrthotropicMaterial& material, double theta_deg, double t_over_h,
+                                  double n_over_h) const {
+  if (!(std::abs(theta_deg) < 90.0))
+    throw std::invalid_argument("theta = " + std::to_string(theta_deg) + " deg is outside (-90, 90)");
+  if (!(n_over_h >= 0 && n_over_h <= 1) || !std::isfinite(t_over_h))
+    throw std::invalid_argument("interior stress needs 0 <= n/h <= 1 and a finite t/h");
+  const LayerWaves waves(material);
+  const double L = geometry_.width_over_h, theta = theta_deg * pi / 180.0;
+  const double Ft = std::sin(theta), Fn = -std::cos(theta);
+  const Matrix3& a = waves.compliance();
+  // k = 0: uniform tractions, eps_tt = 0 fixes sigma_tt.
+  double tn = Ft / L, nn = Fn / L, tt = -(a[0][1] * nn + a[0][2] * tn) / a[0][0];
+  const double depth = 1.0 - n_over_h;
+  const double ratio = std::exp(-2.0 * pi * waves.decay_rate() * depth / L);
+  const int min_modes = depth > 0 ? static_cast<int>(std::ceil(3.0 * L / (2.0 * pi * waves.decay_rate() * depth))) : 0;
+  int below = 0;
+  for (int m = 1; n_modes_ > 0 ? m <= n_modes_ : m <= max_auto_modes; ++m) {
+    const double k = 2.0 * pi * m / L;
+    WaveFactors at_h;
+    const Mat2 unit = unit_load_traction(k, L, geometry_.load_width_over_h);
+    Mat2 traction = Mat2::Zero();
+    traction.col(0) = unit.col(1) * Ft - unit.col(0) * Fn;  // unit.col(0) is F = (0, -1)
+    const auto amplitudes = waves.solve(k, traction, at_h);
+    const State s = waves.state_at(k, n_over_h, amplitudes, 0);
+    const cd phase = std::polar(2.0, k * t_over_h);
+    const double dtn = (s.c[2] * phase).real(), dnn = (s.c[3] * phase).real(), dtt = (s.c[4] * phase).real();
+    tn += dtn;
+    nn += dnn;
+    tt += dtt;
+    if (n_modes_ == 0 && depth > 0 && m >= min_modes) {
+      const double largest = 2.0 * std::max({std::abs(s.c[2]), std::abs(s.c[3]), std::abs(s.c[4])});
+      below = largest / (1.0 - ratio) < series_tolerance ? below + 1 : 0;
+      if (below == 2) break;
+    }
+  }
+  return {-tt, -nn, -tn};
+}
+
+}  // namespace granular
