@@ -1,0 +1,107 @@
+// Recovery of known parameters from synthetic DEM-like profiles (spectral
+// model, Gaussian coarse graining w = 6 d, h = 23 d, L = 7 h, noise of a
+// 150-realization ensemble): within the stated uncertainties, independent of
+// the start points, for GG-like, strongly anisotropic, tau ~ 0 and tau ~ 90.
+#include "fit_test_support.hpp"
+
+#include "granular/orthotropic_fit.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace granular;
+
+namespace {
+
+FitResult fit_spectral(const ProfileSet& data, unsigned long seed) {
+  FitOptions options;
+  options.seed = seed;
+  ProfileMisfit misfit(data, layer_model_factory("spectral"));
+  return OrthotropicFit(options).fit(misfit);
+}
+
+double difference(const Parameters& a, const Parameters& b, int i) {
+  return i == 3 ? reduce_axis_angle_deg(a[i] - b[i]) : a[i] - b[i];
+}
+
+struct Case {
+  const char* name;
+  OrthotropicMaterial truth;
+  unsigned long noise_seed;
+};
+
+class Recovery : public ::testing::TestWithParam<Case> {};
+
+}  // namespace
+
+TEST_P(Recovery, WithinStatedUncertaintyFromAnyStart) {
+  const Case& c = GetParam();
+  const ProfileSet data = test::synthetic_set(c.truth, c.noise_seed);
+  const Parameters truth = parameters_of(c.truth.canonical());
+  std::vector<FitResult> fits;
+  for (unsigned long seed : {11ul, 12ul}) fits.push_back(fit_spectral(data, seed));
+  for (const auto& r : fits) {
+    const Parameters p = parameters_of(r.material);
+    EXPECT_LE(r.material.E2_over_E1, 1.0);
+    EXPECT_GT(r.material.tau_deg, -90.0);
+    EXPECT_LE(r.material.tau_deg, 90.0);
+    // 3.5 sigma: a 5e-4 two-sided chance per parameter for a correct error.
+    for (int i = 0; i < 4; ++i)
+      EXPECT_LT(std::abs(difference(p, truth, i)), 3.5 * r.uncertainty.error[i])
+          << c.name << " " << parameter_names[i] << " fit " << p[i] << " +- " << r.uncertainty.error[i]
+          << " true " << truth[i];
+    // A realistic ensemble pins the parameters down to a few percent (and tau to a few degrees).
+    EXPECT_LT(r.uncertainty.error[0], 0.1 * truth[0]);
+    EXPECT_LT(r.uncertainty.error[3], 5.0);
+    EXPECT_GT(r.chi2_per_dof, 0.7);
+    EXPECT_LT(r.chi2_per_dof, 1.3);
+  }
+  // Start-point independence: the two seeds' searches end at the same optimum.
+  const Parameters a = parameters_of(fits[0].material), b = parameters_of(fits[1].material);
+  for (int i = 0; i < 4; ++i) EXPECT_LT(std::abs(difference(a, b, i)), 0.02 * fits[0].uncertainty.error[i]) << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ParameterSets, Recovery,
+    ::testing::Values(Case{"gg_like", {0.3, 0.6, 0.3, 20}, 101}, Case{"strongly_anisotropic", {0.08, 0.2, 0.05, -35}, 102},
+                      Case{"tau_near_0", {0.25, 0.5, 0.2, 3}, 103}, Case{"tau_near_90", {0.35, 0.7, 0.25, 87}, 104}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Recovery, NoiseFreeDataAreFittedExactly) {
+  // Without noise the optimum is the generating material itself: a test of
+  // the search alone (starts far from it, and from the twin side).
+  const OrthotropicMaterial truth{0.15, 0.35, -0.1, -60};
+  const ProfileSet data = test::synthetic_set(truth, 5, 0.0);
+  const FitResult r = fit_spectral(data, 3);
+  EXPECT_NEAR(r.material.G_over_E1, truth.G_over_E1, 1e-5 * truth.G_over_E1);
+  EXPECT_NEAR(r.material.E2_over_E1, truth.E2_over_E1, 1e-5 * truth.E2_over_E1);
+  EXPECT_NEAR(r.material.nu21, truth.nu21, 1e-5);
+  EXPECT_NEAR(r.material.tau_deg, truth.tau_deg, 1e-4);
+  EXPECT_LT(r.chi2, 1e-14);
+}
+
+TEST(Recovery, GivenAsTheTwinTheAnswerIsCanonical) {
+  // Data generated from the twin (E2 > E1) are reported with E2 <= E1.
+  const OrthotropicMaterial canonical{0.3, 0.6, 0.3, 20};
+  const ProfileSet data = test::synthetic_set(canonical.twin(), 7, 0.0);
+  const FitResult r = fit_spectral(data, 1);
+  EXPECT_NEAR(r.material.E2_over_E1, 0.6, 1e-5);
+  EXPECT_NEAR(r.material.G_over_E1, 0.3, 1e-5);
+  EXPECT_NEAR(r.material.nu21, 0.3, 1e-5);
+  EXPECT_NEAR(r.material.tau_deg, 20, 1e-3);
+}
+
+TEST(Recovery, IsotropicDataGiveAnIsotropicMaterial) {
+  // Isotropic nu = 0.3: E2/E1 = 1 and G/E1 = 1/(2 (1 + nu)) = 0.3846.
+  const double nu = 0.3;
+  const ProfileSet data = test::synthetic_set(OrthotropicMaterial::isotropic(nu), 21);
+  const FitResult r = fit_spectral(data, 1);
+  const auto& e = r.uncertainty.error;
+  EXPECT_LT(1.0 - r.material.E2_over_E1, 3.5 * e[1]) << r.material.describe();
+  EXPECT_LT(1.0 - r.material.E2_over_E1, 0.05);
+  EXPECT_NEAR(r.material.G_over_E1, 1 / (2 * (1 + nu)), 3.5 * e[0]) << r.material.describe();
+  EXPECT_NEAR(r.material.nu21, nu, 3.5 * e[2]) << r.material.describe();
+  // Near isotropy tau is ill-defined (DESIGN.md): a large stated error.
+  EXPECT_GT(e[3], 5.0);
+}
