@@ -11,6 +11,8 @@
 #endif
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -106,8 +108,15 @@ void write_fitted(const std::string& folder, const std::vector<Profile>& fitted,
 }
 
 std::string title_of(const FitRun& run) {
-  return "orthofit (" + run.result.model + "), alpha = " + format_double(run.alpha_deg) + " deg: " +
-         run.result.material.describe() + ", chi2/dof = " + format_double(std::round(run.result.chi2_per_dof * 100) / 100);
+  const Parameters p = parameters_of(run.result.material);
+  const auto& e = run.result.uncertainty.error;
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "orthofit (%s), alpha = %g deg: G/E1 = %.3f(%.3f), E2/E1 = %.3f(%.3f), nu21 = %.3f(%.3f), "
+                "tau = %.1f(%.1f) deg, chi2/dof = %.2f",
+                run.result.model.c_str(), run.alpha_deg, p[0], e[0], p[1], e[1], p[2], e[2], p[3], e[3],
+                run.result.chi2_per_dof);
+  return buf;
 }
 
 int fit_single(const std::vector<std::string>& arguments, const Settings& s, const std::string& command) {
@@ -126,12 +135,12 @@ int fit_single(const std::vector<std::string>& arguments, const Settings& s, con
       scratch = std::make_unique<ScratchFolder>();
       write_fitted(scratch->path(), o.fitted, &fitted_paths);
     }
-    std::vector<std::string> args{s.plot};
+    std::vector<std::string> args{s.plot, "--data"};
     args.insert(args.end(), o.run.inputs.begin(), o.run.inputs.end());
-    args.push_back("--model");
+    args.push_back("--fit");
     args.insert(args.end(), fitted_paths.begin(), fitted_paths.end());
     args.insert(args.end(), {"--title", title_of(o.run)});
-    run_plot_script("fem/io/scripts/plot_profiles.py", args);
+    run_plot_script("fit/scripts/plot_fit.py", args);
   }
   return 0;
 }

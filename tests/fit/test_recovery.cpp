@@ -54,8 +54,10 @@ TEST_P(Recovery, WithinStatedUncertaintyFromAnyStart) {
     // A realistic ensemble pins the parameters down to a few percent (and tau to a few degrees).
     EXPECT_LT(r.uncertainty.error[0], 0.1 * truth[0]);
     EXPECT_LT(r.uncertainty.error[3], 5.0);
-    EXPECT_GT(r.chi2_per_dof, 0.7);
-    EXPECT_LT(r.chi2_per_dof, 1.3);
+    // Correlated noise: chi2/N has standard deviation sqrt(2 sum_m rho_m^2 / N)
+    // = sqrt(2 sqrt(2 pi) (w/dt) / N) ~ 0.18 here; +- 0.6 is 3.4 sigma.
+    EXPECT_GT(r.chi2_per_dof, 0.4);
+    EXPECT_LT(r.chi2_per_dof, 1.6);
   }
   // Start-point independence: the two seeds' searches end at the same optimum.
   const Parameters a = parameters_of(fits[0].material), b = parameters_of(fits[1].material);

@@ -1,0 +1,62 @@
+#!/usr/bin/env python3
+"""Orthotropic parameters versus alpha (like Figs. 3 and 4c of Atman et al.),
+with one-sigma error bars, from the table that `orthofit --scan` writes.
+
+usage: plot_scan.py OUT.png SCAN.csv [SCAN2.csv ...]
+
+Each table (e.g. one per preparation) is one series.  The PNG is written to a
+temporary and renamed, never left partial.
+"""
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+PANELS = (("G_over_E1", r"$G/E_1$"), ("E2_over_E1", r"$E_2/E_1$"), ("nu21", r"$\nu_{21}$"),
+          ("tau_deg", r"$\tau$ (deg)"))
+
+
+def read_table(path):
+    with open(path, encoding="utf-8") as f:
+        rows = list(csv.DictReader(line for line in f if line.strip() and not line.startswith("#")))
+    return sorted(rows, key=lambda r: float(r["alpha_deg"]))
+
+
+def number(text):
+    return float(text) if text not in ("", "inf", "nan") else float("nan")
+
+
+def main(argv):
+    if len(argv) < 3 or argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return 0 if len(argv) > 1 else 2
+    out = argv[1]
+    fig, axes = plt.subplots(2, 2, figsize=(9, 6.5), constrained_layout=True, sharex=True)
+    for path in argv[2:]:
+        rows = read_table(path)
+        by_prep = {}
+        for r in rows:
+            by_prep.setdefault(r.get("preparation", ""), []).append(r)
+        for prep, series in by_prep.items():
+            alpha = [number(r["alpha_deg"]) for r in series]
+            for ax, (key, label) in zip(axes.flat, PANELS):
+                ax.errorbar(alpha, [number(r[key]) for r in series], yerr=[number(r[key + "_err"]) for r in series],
+                            fmt="o-", ms=4, capsize=2, label=prep or os.path.basename(path))
+                ax.set_ylabel(label)
+    for ax in axes[1]:
+        ax.set_xlabel(r"$\alpha$ (deg)")
+    for ax in axes.flat:
+        ax.grid(alpha=0.3)
+    axes[0][0].legend(fontsize=8)
+    tmp = out + ".tmp.png"
+    fig.savefig(tmp, dpi=130)
+    os.replace(tmp, out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
