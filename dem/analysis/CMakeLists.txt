@@ -8,6 +8,8 @@ add_library(dem_analysis
   src/linear_response.cpp
   src/modes.cpp
   src/synthetic_packing.cpp
+  src/micro.cpp
+  src/table.cpp
   src/analysis_commands.cpp)
 target_include_directories(dem_analysis PUBLIC include)
 target_link_libraries(dem_analysis PUBLIC dem_core granular_io Eigen3::Eigen PRIVATE ${LAPACK_LIBRARIES})
