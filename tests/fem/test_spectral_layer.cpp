@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 using namespace granular;
 
@@ -86,6 +87,8 @@ TEST(SpectralLayer, ConvergesExponentiallyInTheModeCount) {
     const double rate = std::log(e10 / e30) / 20.0;
     const double predicted = 2 * pi * lekhnitskii_roots(m.compliance_voigt()).mu2.imag() / L;
     EXPECT_NEAR(rate, predicted, 0.25 * predicted) << m.describe() << " errors " << e10 << " " << e30;
+    std::printf("[ rate     ] %s: error %.2e at 10 modes, %.2e at 30; rate %.4f per mode (predicted %.4f)\n",
+                m.describe().c_str(), e10, e30, rate, predicted);
     EXPECT_GT(reference.modes_used(), 30);
   }
 }
@@ -122,6 +125,8 @@ TEST(SpectralLayer, ThickLayerNearTheLoadIsTheHalfSpace) {
       // >= 4 (> 3 allows the next order).  For theta = 0 and a symmetric material
       // the (z/h)^2 term of s_tn is odd in t and small here: the ratio is ~8.
       EXPECT_GT(deviation[0] / deviation[1], 3.0) << m.describe() << " theta " << theta;
+      std::printf("[ halfspace] %s theta %g: relative deviation %.2e at z = 0.1 h, %.2e at 0.05 h\n",
+                  m.describe().c_str(), theta, deviation[0], deviation[1]);
     }
   }
 }
