@@ -82,11 +82,20 @@ Engine make_engine(const Packing& p) {
   }
   return Engine(p, eo);
 }
+
+// The response's rest thresholds are in units of F0.
+RelaxOptions scaled_relax(const ResponseOptions& o) {
+  RelaxOptions r = o.relax;
+  r.rest.force *= o.F0;
+  r.rest.torque *= o.F0;
+  r.rest.kinetic_energy *= o.F0 * o.F0;
+  return r;
+}
 }  // namespace
 
 Packing relax_reference(const Packing& packing, const ResponseOptions& o, RelaxStatus& status) {
   Engine e = make_engine(packing);
-  status = e.relax(o.relax).status;
+  status = e.relax(scaled_relax(o)).status;
   return e.packing();
 }
 
@@ -123,7 +132,7 @@ BaseResponse respond(const Packing& ref, const LoadPoint& load, double theta_deg
   }
   Engine e = make_engine(ref);
   e.set_external_force(r.load_id, Fx, Fy);
-  const RelaxResult rr = e.relax(o.relax);
+  const RelaxResult rr = e.relax(scaled_relax(o));
   r.steps = rr.steps;
   const Packing loaded = e.packing();
   const Grain& g0 = ref.grains[load.grain];

@@ -23,7 +23,7 @@ std::string method_name(ResponseMethod m);
 // is within surface_depth of the highest top in that window, those held by at
 // least min_contacts contacts; the one closest to t0.
 struct LoadRule {
-  double window = 1.5, surface_depth = 1.0;
+  double window = 3.0, surface_depth = 1.0;
   int min_contacts = 3;
 };
 struct LoadPoint {
@@ -40,8 +40,9 @@ std::vector<LoadPoint> choose_load_points(const Packing& packing, int count, dou
 struct ResponseOptions {
   ResponseMethod method = ResponseMethod::md;
   double F0 = 1.0;  // in <m> g
-  // Rest criterion of the two MD relaxations (tighter than the preparation's,
-  // so that the difference resolves F0 / (number of base grains)).
+  // Rest criterion of the two MD relaxations, in units of F0 (force, torque)
+  // and F0^2 (energy): tighter than the preparation's, so that the difference
+  // resolves F0 / (number of base grains).
   RelaxOptions relax = [] {
     RelaxOptions r;
     r.rest.force = 1e-6;
