@@ -162,6 +162,40 @@ TEST(SpectralLayer, ClampedBaseHasNoStretchAlongIt) {
   }
 }
 
+TEST(SpectralLayer, DisplacementVanishesOnTheBaseAndGivesTheStrain) {
+  // The clamped base: u = 0 on n = 0.  Strain from the displacement (fourth-
+  // order differences, step 1e-3) equals the compliance times the stress,
+  // eps = S sigma_tension = -S sigma_granular: checks the displacement rows
+  // of the state vector against its stress rows.
+  SpectralLayer model(LayerGeometry{7.0, 0.0});
+  for (const auto& m : materials) {
+    const Matrix3 S = m.compliance_voigt();
+    for (double t : {-2.0, 0.0, 0.7}) {
+      const PlaneDisplacement base = model.displacement(m, 30.0, t, 0.0);
+      const PlaneDisplacement mid = model.displacement(m, 30.0, t, 0.5);
+      EXPECT_LT(std::abs(base.t) + std::abs(base.n), 1e-12 * (std::abs(mid.t) + std::abs(mid.n))) << m.describe();
+      EXPECT_GT(std::abs(mid.t) + std::abs(mid.n), 1e-2) << m.describe();
+    }
+    const double d = 1e-3, t = 0.4, n = 0.6;
+    auto D = [&](double dt, double dn) {
+      const PlaneDisplacement p1 = model.displacement(m, 30.0, t + dt, n + dn);
+      const PlaneDisplacement m1 = model.displacement(m, 30.0, t - dt, n - dn);
+      const PlaneDisplacement p2 = model.displacement(m, 30.0, t + 2 * dt, n + 2 * dn);
+      const PlaneDisplacement m2 = model.displacement(m, 30.0, t - 2 * dt, n - 2 * dn);
+      return PlaneDisplacement{(8 * (p1.t - m1.t) - (p2.t - m2.t)) / (12 * d),
+                               (8 * (p1.n - m1.n) - (p2.n - m2.n)) / (12 * d)};
+    };
+    const PlaneDisplacement du_dt = D(d, 0), du_dn = D(0, d);
+    const double strain[3] = {du_dt.t, du_dn.n, du_dn.t + du_dt.n};  // eps_tt, eps_nn, 2 eps_tn
+    const PlaneStress sg = model.stress(m, 30.0, t, n);
+    const double sigma[3] = {-sg.tt, -sg.nn, -sg.tn};
+    const double scale = std::abs(strain[0]) + std::abs(strain[1]) + std::abs(strain[2]);
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(strain[i], S[i][0] * sigma[0] + S[i][1] * sigma[1] + S[i][2] * sigma[2], 1e-8 * scale)
+          << m.describe() << " component " << i;
+  }
+}
+
 TEST(SpectralLayer, InteriorFieldIsInEquilibriumAndCompatible) {
   // Finite differences at mid-depth: div sigma = 0 with fourth-order first
   // derivatives (step 1e-3: truncation ~1e-12, series noise 1e-13 / 1e-3), and

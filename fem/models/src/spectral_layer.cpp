@@ -234,18 +234,22 @@ BaseResponse SpectralLayer::base_response(const OrthotropicMaterial& material, c
   return response;
 }
 
-PlaneStress SpectralLayer::stress(const OrthotropicMaterial& material, double theta_deg, double t_over_h,
-                                  double n_over_h) const {
+// Field at one interior point for the force (Ft, Fn): [u, v, s_tn, s_nn, s_tt],
+// tension positive, displacements in units F0 / E1.
+std::array<double, 5> SpectralLayer::field(const OrthotropicMaterial& material, double theta_deg, double t_over_h,
+                                           double n_over_h) const {
   if (!(std::abs(theta_deg) < 90.0))
     throw std::invalid_argument("theta = " + std::to_string(theta_deg) + " deg is outside (-90, 90)");
   if (!(n_over_h >= 0 && n_over_h <= 1) || !std::isfinite(t_over_h))
-    throw std::invalid_argument("interior stress needs 0 <= n/h <= 1 and a finite t/h");
+    throw std::invalid_argument("interior fields need 0 <= n/h <= 1 and a finite t/h");
   const LayerWaves waves(material);
   const double L = geometry_.width_over_h, theta = theta_deg * pi / 180.0;
   const double Ft = std::sin(theta), Fn = -std::cos(theta);
   const Matrix3& a = waves.compliance();
-  // k = 0: uniform tractions, eps_tt = 0 fixes sigma_tt.
-  double tn = Ft / L, nn = Fn / L, tt = -(a[0][1] * nn + a[0][2] * tn) / a[0][0];
+  // k = 0: uniform tractions; eps_tt = 0 fixes s_tt; u, v grow linearly from the base.
+  const double tn0 = Ft / L, nn0 = Fn / L, tt0 = -(a[0][1] * nn0 + a[0][2] * tn0) / a[0][0];
+  std::array<double, 5> f{(a[0][2] * tt0 + a[1][2] * nn0 + a[2][2] * tn0) * n_over_h,
+                          (a[0][1] * tt0 + a[1][1] * nn0 + a[1][2] * tn0) * n_over_h, tn0, nn0, tt0};
   const double depth = 1.0 - n_over_h;
   const double ratio = std::exp(-2.0 * pi * waves.decay_rate() * depth / L);
   const int min_modes = depth > 0 ? static_cast<int>(std::ceil(3.0 * L / (2.0 * pi * waves.decay_rate() * depth))) : 0;
@@ -256,20 +260,32 @@ PlaneStress SpectralLayer::stress(const OrthotropicMaterial& material, double th
     const Mat2 unit = unit_load_traction(k, L, geometry_.load_width_over_h);
     Mat2 traction = Mat2::Zero();
     traction.col(0) = unit.col(1) * Ft - unit.col(0) * Fn;  // unit.col(0) is F = (0, -1)
-    const auto amplitudes = waves.solve(k, traction, at_h);
-    const State s = waves.state_at(k, n_over_h, amplitudes, 0);
-    const cd phase = std::polar(2.0, k * t_over_h);
-    const double dtn = (s.c[2] * phase).real(), dnn = (s.c[3] * phase).real(), dtt = (s.c[4] * phase).real();
-    tn += dtn;
-    nn += dnn;
-    tt += dtt;
+    const State s = waves.state_at(k, n_over_h, waves.solve(k, traction, at_h), 0);
+    const cd phase = std::polar(2.0, k * t_over_h), to_displacement(0.0, -1.0 / k);  // 1 / (i k)
+    const std::array<cd, 5> term{s.c[0] * to_displacement, s.c[1] * to_displacement, s.c[2], s.c[3], s.c[4]};
+    double largest = 0;
+    for (int i = 0; i < 5; ++i) {
+      f[i] += (term[i] * phase).real();
+      largest = std::max(largest, 2.0 * std::abs(term[i]));
+    }
     if (n_modes_ == 0 && depth > 0 && m >= min_modes) {
-      const double largest = 2.0 * std::max({std::abs(s.c[2]), std::abs(s.c[3]), std::abs(s.c[4])});
       below = largest / (1.0 - ratio) < series_tolerance ? below + 1 : 0;
       if (below == 2) break;
     }
   }
-  return {-tt, -nn, -tn};
+  return f;
+}
+
+PlaneStress SpectralLayer::stress(const OrthotropicMaterial& material, double theta_deg, double t_over_h,
+                                  double n_over_h) const {
+  const std::array<double, 5> f = field(material, theta_deg, t_over_h, n_over_h);
+  return {-f[4], -f[3], -f[2]};
+}
+
+PlaneDisplacement SpectralLayer::displacement(const OrthotropicMaterial& material, double theta_deg, double t_over_h,
+                                              double n_over_h) const {
+  const std::array<double, 5> f = field(material, theta_deg, t_over_h, n_over_h);
+  return {f[0], f[1]};
 }
 
 }  // namespace granular

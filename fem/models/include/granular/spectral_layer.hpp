@@ -15,10 +15,16 @@
 #include "granular/layer_model.hpp"
 #include "granular/orthotropic.hpp"
 
+#include <array>
 #include <string>
 #include <vector>
 
 namespace granular {
+
+// Displacement (t, n components) in units of F0 / E1.
+struct PlaneDisplacement {
+  double t = 0, n = 0;
+};
 
 class SpectralLayer : public LayerModel {
 public:
@@ -40,6 +46,9 @@ public:
   // terms decay like exp(-k (h - n) Im mu)); at most max_auto_modes terms.
   PlaneStress stress(const OrthotropicMaterial& material, double theta_deg, double t_over_h,
                      double n_over_h) const;
+  // Displacement at the same point (zero on the base; log-divergent at the load).
+  PlaneDisplacement displacement(const OrthotropicMaterial& material, double theta_deg, double t_over_h,
+                                 double n_over_h) const;
 
   const LayerGeometry& geometry() const { return geometry_; }
   int n_modes() const { return n_modes_; }
@@ -52,6 +61,9 @@ private:
   LayerGeometry geometry_;
   int n_modes_;
   int modes_used_ = 0;
+  // [u_t, u_n, s_tn, s_nn, s_tt] at one point, tension positive.
+  std::array<double, 5> field(const OrthotropicMaterial& material, double theta_deg, double t_over_h,
+                              double n_over_h) const;
 };
 
 }  // namespace granular
