@@ -10,6 +10,11 @@ add_library(dem_analysis
   src/synthetic_packing.cpp
   src/micro.cpp
   src/table.cpp
-  src/analysis_commands.cpp)
+  src/micro_command.cpp
+  src/modes_command.cpp)
 target_include_directories(dem_analysis PUBLIC include)
 target_link_libraries(dem_analysis PUBLIC dem_core granular_io Eigen3::Eigen PRIVATE ${LAPACK_LIBRARIES})
+
+# Benchmark (figures, not a test): bench_modes --help
+add_executable(bench_modes bench/bench_modes.cpp)
+target_link_libraries(bench_modes PRIVATE dem_analysis)

@@ -1,0 +1,147 @@
+#!/usr/bin/env python3
+"""Figures of `dem-layer micro` (paper Fig. 4a, 4b): from the tables in DIR.
+
+usage: plot_micro.py DIR
+
+Writes DIR/micro_fabric.png (polar contact-angle distributions with the
+4th-order Fourier fit, lobe and gap directions, one panel per preparation and
+alpha), DIR/micro_alpha.png (Z, Z*, <|ft|/(mu fn)> and phi versus alpha) and
+DIR/micro_profiles.png (phi and Z versus height).  PNGs are written to a
+temporary and renamed.
+"""
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_table(path):
+    header, rows, columns = {}, [], None
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            line = line.strip()
+            if not line:
+                continue
+            if line.startswith("#"):
+                if ":" in line:
+                    k, v = line[1:].split(":", 1)
+                    header[k.strip()] = v.strip()
+                continue
+            if columns is None:
+                columns = line.split(",")
+                continue
+            rows.append(dict(zip(columns, line.split(","))))
+    return header, rows
+
+
+def num(x):
+    return float(x)
+
+
+def save(fig, path):
+    tmp = path + ".tmp.png"
+    fig.savefig(tmp, dpi=130)
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
+def fabric(directory, summary):
+    _, rows = read_table(os.path.join(directory, "micro_angles.csv"))
+    groups = sorted({(r["preparation"], num(r["alpha_deg"])) for r in rows}, key=lambda g: (g[0], g[1]))
+    n = len(groups)
+    fig, axes = plt.subplots(1, n, figsize=(3.4 * n, 3.6), subplot_kw={"projection": "polar"}, squeeze=False)
+    for ax, (prep, alpha) in zip(axes[0], groups):
+        sel = [r for r in rows if r["preparation"] == prep and num(r["alpha_deg"]) == alpha]
+        # angle from n (up), positive toward +t: polar theta measured from the
+        # top, clockwise when +t points right.
+        ax.set_theta_zero_location("N")
+        ax.set_theta_direction(-1)
+        a = [math.radians(num(r["angle_deg"])) for r in sel]
+        d = [num(r["density"]) for r in sel]
+        width = 2 * math.pi / len(sel)
+        ax.bar(a, d, width=width, color="0.8", edgecolor="0.5", linewidth=0.5)
+        s = [x for x in summary if x["preparation"] == prep and num(x["alpha_deg"]) == alpha]
+        s = s[0] if s else None
+        if s:  # the 4th-order fit of the mean moments, on a fine grid
+            m = [num(s[k]) for k in ("mean_cos2", "mean_sin2", "mean_cos4", "mean_sin4")]
+            fa = [2 * math.pi * k / 720 - math.pi for k in range(721)]
+            fit = [(1 + 2 * (m[0] * math.cos(2 * t) + m[1] * math.sin(2 * t) + m[2] * math.cos(4 * t)
+                             + m[3] * math.sin(4 * t))) / (2 * math.pi) for t in fa]
+        else:
+            fa, fit = a, [num(r["fourier_fit"]) for r in sel]
+        ax.plot(fa, fit, "k-", lw=1.5)
+        rmax = max(d + fit) * 1.15
+        if s:
+            for key, colour in (("lobe1_deg", "tab:red"), ("lobe2_deg", "tab:orange"),
+                                ("gap1_deg", "tab:blue"), ("gap2_deg", "tab:cyan")):
+                v = num(s[key])
+                if math.isnan(v):
+                    continue
+                for t in (v, v + 180):
+                    ax.annotate("", xy=(math.radians(t), rmax), xytext=(0, 0),
+                                arrowprops=dict(arrowstyle="->", color=colour, lw=1.2))
+        ax.set_ylim(0, rmax)
+        ax.set_yticklabels([])
+        ax.set_title(f"{prep}  alpha = {alpha:g} deg", fontsize=9)
+    save(fig, os.path.join(directory, "micro_fabric.png"))
+
+
+def versus_alpha(directory, summary):
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    for prep in sorted({r["preparation"] for r in summary}):
+        sel = sorted([r for r in summary if r["preparation"] == prep], key=lambda r: num(r["alpha_deg"]))
+        alpha = [num(r["alpha_deg"]) for r in sel]
+
+        def col(name):
+            return [num(r[name]) for r in sel], [0 if math.isnan(num(r[name + "_err"])) else num(r[name + "_err"]) for r in sel]
+
+        z, ze = col("Z")
+        zs, zse = col("Z_star")
+        ax.errorbar(alpha, z, ze, marker="o", label=f"Z ({prep})")
+        ax.errorbar(alpha, zs, zse, marker="s", label=f"Z* ({prep})")
+        m, me = col("mobilisation")
+        ax2.errorbar(alpha, m, me, marker="^", label=f"<|ft|/(mu fn)> ({prep})")
+        p, pe = col("phi")
+        ax2.errorbar(alpha, p, pe, marker="d", label=f"phi ({prep})")
+    ax.axhline(3, color="0.6", ls=":", label="Z_iso = 3")
+    ax.set_xlabel("alpha (deg)")
+    ax.set_ylabel("coordination (bulk)")
+    ax.legend(fontsize=8)
+    ax2.set_xlabel("alpha (deg)")
+    ax2.legend(fontsize=8)
+    save(fig, os.path.join(directory, "micro_alpha.png"))
+
+
+def profiles(directory):
+    _, rows = read_table(os.path.join(directory, "micro_profiles.csv"))
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4.5), sharey=True, constrained_layout=True)
+    for (prep, alpha) in sorted({(r["preparation"], num(r["alpha_deg"])) for r in rows}):
+        for ax, q in zip(axes, ("phi", "Z")):
+            sel = [r for r in rows if r["preparation"] == prep and num(r["alpha_deg"]) == alpha and r["quantity"] == q]
+            y = [0.5 * (num(r["y_lo_over_d"]) + num(r["y_hi_over_d"])) for r in sel]
+            ax.plot([num(r["mean"]) for r in sel], y, marker=".", label=f"{prep} {alpha:g} deg")
+    axes[0].set_xlabel("phi")
+    axes[1].set_xlabel("Z")
+    axes[0].set_ylabel("height above base (<d>)")
+    axes[1].legend(fontsize=8)
+    save(fig, os.path.join(directory, "micro_profiles.png"))
+
+
+def main(argv):
+    if len(argv) != 2 or argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return 0 if len(argv) == 2 else 2
+    directory = argv[1]
+    _, summary = read_table(os.path.join(directory, "micro_summary.csv"))
+    fabric(directory, summary)
+    versus_alpha(directory, summary)
+    profiles(directory)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

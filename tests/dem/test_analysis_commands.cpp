@@ -1,0 +1,88 @@
+// The dem-layer micro and modes subcommands end to end on a small synthetic
+// snapshot: outputs written, numbers consistent, bad input refused with a
+// non-zero exit and no output file.
+#include "dem/analysis_commands.hpp"
+#include "dem/snapshot.hpp"
+#include "dem/synthetic_packing.hpp"
+
+#include "granular/atomic_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+namespace granular::dem {
+namespace {
+
+class AnalysisCommands : public ::testing::Test {
+protected:
+  void SetUp() override {
+    char pattern[] = "/tmp/test_analysis_commands_XXXXXX";
+    ASSERT_NE(mkdtemp(pattern), nullptr);
+    dir_ = pattern;
+    LatticePackingOptions o;
+    o.columns = 12;
+    o.rows = 10;
+    Packing p = triangular_lattice_packing(o);
+    p.alpha_deg = 5;
+    p.meta.set("protocol", "GG");
+    write_snapshot(snapshot(), p);
+  }
+  void TearDown() override { std::system(("rm -rf '" + dir_ + "'").c_str()); }
+  std::string snapshot() const { return dir_ + "/layer.snap"; }
+  int run(int (*command)(int, const char* const*), std::vector<std::string> args) {
+    std::vector<const char*> argv;
+    for (const auto& a : args) argv.push_back(a.c_str());
+    return command(static_cast<int>(argv.size()), argv.data());
+  }
+  static std::string read(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  std::string dir_;
+};
+
+TEST_F(AnalysisCommands, MicroWritesItsTables) {
+  const std::string out = dir_ + "/micro";
+  ASSERT_EQ(run(run_micro_command, {"micro", snapshot(), snapshot(), "--out", out, "--no-plot"}), 0);
+  for (const char* f : {"micro_snapshots.csv", "micro_summary.csv", "micro_profiles.csv", "micro_angles.csv",
+                        "micro_mobilisation.csv"})
+    EXPECT_TRUE(file_exists(out + "/" + f)) << f;
+  const std::string summary = read(out + "/micro_summary.csv");
+  EXPECT_NE(summary.find("# command: dem-layer micro"), std::string::npos);
+  EXPECT_NE(summary.find("\nGG,5,2,"), std::string::npos);  // one group of two snapshots
+}
+
+TEST_F(AnalysisCommands, ModesWritesSpectrumAndResponseShare) {
+  const std::string out = dir_ + "/modes";
+  ASSERT_EQ(run(run_modes_command, {"modes", snapshot(), "--response", "30", "--response-modes", "10", "--out", out,
+                                    "--no-plot"}),
+            0);
+  const std::string modes = read(out + "/modes.csv");
+  EXPECT_NE(modes.find("# n_modes: 360"), std::string::npos);  // 120 mobile grains
+  EXPECT_NE(modes.find("mode,omega,lambda,Q,c,c2_cumulative"), std::string::npos);
+  EXPECT_TRUE(file_exists(out + "/dos.csv"));
+  EXPECT_TRUE(file_exists(out + "/modes_summary.csv"));
+}
+
+TEST_F(AnalysisCommands, BadInputFailsWithoutOutput) {
+  const std::string out = dir_ + "/bad";
+  EXPECT_NE(run(run_micro_command, {"micro", dir_ + "/missing.snap", "--out", out, "--no-plot"}), 0);
+  EXPECT_FALSE(file_exists(out + "/micro_summary.csv"));
+  EXPECT_EQ(run(run_modes_command, {"modes", snapshot(), "--response", "95", "--out", out}), 2);  // |theta| >= 90
+  EXPECT_EQ(run(run_modes_command, {"modes", snapshot()}), 2);                                      // no --out
+  EXPECT_EQ(run(run_micro_command, {"micro", "--help"}), 0);
+  std::ofstream(dir_ + "/garbage.snap") << "not a snapshot\n";
+  EXPECT_EQ(run(run_modes_command, {"modes", dir_ + "/garbage.snap", "--out", out}), 1);
+  EXPECT_FALSE(file_exists(out + "/modes.csv"));
+}
+
+}  // namespace
+}  // namespace granular::dem
