@@ -54,6 +54,10 @@ cd phi1(cd z) {
 
 double sinc(double x) { return x == 0.0 ? 1.0 : std::sin(x) / x; }
 
+// Factors below 1e-150 only ever meet O(1) ones or each other: drop them
+// before their products become subnormal (100x slower arithmetic, no content).
+cd negligible_to_zero(cd z) { return std::abs(z.real()) + std::abs(z.imag()) < 1e-150 ? cd(0) : z; }
+
 struct State {  // i k u, i k v, sigma_tn, sigma_nn, sigma_tt (tension positive)
   std::array<cd, 5> c{};
 };
@@ -94,7 +98,8 @@ public:
   WaveFactors wave(double k, double y) const {
     const cd x(0.0, k * y);
     const cd e2 = std::exp(x * roots_.mu2);
-    return {std::exp(x * roots_.mu1), e2, e2 * x * phi1(x * (roots_.mu1 - roots_.mu2))};
+    return {negligible_to_zero(std::exp(x * roots_.mu1)), negligible_to_zero(e2),
+            negligible_to_zero(e2 * x * phi1(x * (roots_.mu1 - roots_.mu2)))};
   }
 
   // Basis amplitudes (lower c1, c2; upper c3, c4; one column per load) for the
@@ -112,7 +117,7 @@ public:
     const Mat2 coupling = base_lower_inverse_ * base_upper;
     Amplitudes amplitudes;
     amplitudes.upper = (surface_upper_ - surface_lower * coupling).inverse() * traction;
-    amplitudes.lower = -coupling * amplitudes.upper;
+    amplitudes.lower = (-coupling * amplitudes.upper).unaryExpr(&negligible_to_zero);
     return amplitudes;
   }
 
