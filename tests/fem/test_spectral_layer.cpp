@@ -71,6 +71,28 @@ TEST(SpectralLayer, SumRulesOnTheBase) {
     }
 }
 
+TEST(SpectralLayer, GridAndScatteredPointsAgree) {
+  // Profile grids (t0 + j L/N, here 281 points with both ends and 280 half-open,
+  // and several periods) are summed by FFT, other point sets term by term:
+  // the two must agree to rounding.
+  for (const auto& m : {materials[0], materials[4]}) {
+    SpectralLayer model(LayerGeometry{7.0, 0.0});
+    std::vector<double> inclusive(281), half_open = period_grid(7.0, 280), two_periods(400);
+    for (int j = 0; j < 281; ++j) inclusive[j] = -3.5 + 7.0 * j / 280;
+    for (int j = 0; j < 400; ++j) two_periods[j] = -6.0 + 14.0 * j / 400;
+    for (const auto& grid : {inclusive, half_open, two_periods}) {
+      const BaseResponse on_grid = model.base_response(m, grid);
+      for (std::size_t j : {std::size_t(0), std::size_t(7), grid.size() / 2, grid.size() - 1}) {
+        const BaseResponse single = model.base_response(m, {grid[j]});
+        EXPECT_NEAR(on_grid.nn_normal[j], single.nn_normal[0], 1e-13) << m.describe() << " t " << grid[j];
+        EXPECT_NEAR(on_grid.tn_normal[j], single.tn_normal[0], 1e-13);
+        EXPECT_NEAR(on_grid.nn_tangential[j], single.nn_tangential[0], 1e-13);
+        EXPECT_NEAR(on_grid.tn_tangential[j], single.tn_tangential[0], 1e-13);
+      }
+    }
+  }
+}
+
 TEST(SpectralLayer, ConvergesExponentiallyInTheModeCount) {
   // Base coefficients decay like exp(-k h Im mu2), k = 2 pi m / L: the error
   // of the truncated series falls by exp(-2 pi Im mu2 h / L) per mode.  The

@@ -28,6 +28,7 @@
 #include "granular/lekhnitskii.hpp"
 
 #include <Eigen/Dense>
+#include <unsupported/Eigen/FFT>
 
 #include <algorithm>
 #include <array>
@@ -173,6 +174,95 @@ Mat2 unit_load_traction(double k, double width, double load_width) {
   return t;
 }
 
+// Four real Fourier series k0 + 2 Re sum_{m >= 1} c_m exp(i k_m t), k_m = 2 pi m / L
+// (the four base profiles), summed at the requested points.
+struct BaseSeries {
+  double L;
+  std::array<double, 4> k0;
+  std::vector<std::array<cd, 4>> coefficients;  // m = 1, 2, ...
+
+  std::array<std::vector<double>, 4> evaluate(const std::vector<double>& t) const {
+    std::array<std::vector<double>, 4> out;
+    if (!evaluate_on_grid(t, out)) evaluate_at_points(t, out);
+    return out;
+  }
+
+private:
+  // kissfft (Eigen's FFT) is fast for sizes made of 2, 3, 5, 7 (N = 280: 5 us);
+  // a large prime factor p costs N p (N = 281: 50 times slower than the sum).
+  static bool has_small_prime_factors(long N) {
+    for (long p : {2, 3, 5, 7})
+      while (N % p == 0) N /= p;
+    return N == 1;
+  }
+
+  // Points t0 + j L / N (the profile grids of FORMATS.md): fold the modes onto
+  // N bins and sum by one complex FFT per pair of series (f + i g).
+  bool evaluate_on_grid(const std::vector<double>& t, std::array<std::vector<double>, 4>& out) const {
+    const std::size_t n_points = t.size();
+    if (n_points < 16) return false;
+    const double step = (t.back() - t.front()) / (n_points - 1);
+    const double bins = L / step;
+    const long N = std::lround(bins);
+    if (!(step > 0) || std::abs(bins - N) > 1e-9 * bins || N > 2 * static_cast<long>(n_points) ||
+        !has_small_prime_factors(N))
+      return false;
+    for (std::size_t j = 0; j < n_points; ++j)
+      if (std::abs(t[j] - (t.front() + j * step)) > 1e-13 * L) return false;
+    thread_local Eigen::FFT<double> fft;
+    fft.SetFlag(Eigen::FFT<double>::Unscaled);
+    std::vector<cd> spectrum(N), values(N);
+    for (int pair = 0; pair < 2; ++pair) {
+      std::fill(spectrum.begin(), spectrum.end(), cd(0));
+      spectrum[0] = cd(k0[2 * pair], k0[2 * pair + 1]);
+      const cd shift = std::polar(1.0, 2.0 * pi * t.front() / L);  // exp(i k_1 t0)
+      cd phase = shift;
+      for (std::size_t m = 1; m <= coefficients.size(); ++m, phase *= shift) {
+        const cd f = coefficients[m - 1][2 * pair] * phase, g = coefficients[m - 1][2 * pair + 1] * phase;
+        spectrum[m % N] += f + cd(0, 1) * g;                          // +m
+        spectrum[(N - m % N) % N] += std::conj(f) + cd(0, 1) * std::conj(g);  // -m
+      }
+      fft.inv(values, spectrum);
+      out[2 * pair].resize(n_points);
+      out[2 * pair + 1].resize(n_points);
+      for (std::size_t j = 0; j < n_points; ++j) {
+        out[2 * pair][j] = values[j % N].real();
+        out[2 * pair + 1][j] = values[j % N].imag();
+      }
+    }
+    return true;
+  }
+
+  // Any points: exp(i k_m t) by the recurrence z^m, z = exp(2 pi i t / L),
+  // vectorised over the points.
+  void evaluate_at_points(const std::vector<double>& t, std::array<std::vector<double>, 4>& out) const {
+    const std::size_t n_points = t.size();
+    for (int r = 0; r < 4; ++r) out[r].assign(n_points, k0[r]);
+    std::vector<double> zr(n_points), zi(n_points), wr(n_points), wi(n_points);
+    for (std::size_t j = 0; j < n_points; ++j) {
+      zr[j] = wr[j] = std::cos(2.0 * pi * t[j] / L);
+      zi[j] = wi[j] = std::sin(2.0 * pi * t[j] / L);
+    }
+    double* f0 = out[0].data();
+    double* f1 = out[1].data();
+    double* f2 = out[2].data();
+    double* f3 = out[3].data();
+    for (const auto& c : coefficients) {
+      const double c0r = 2 * c[0].real(), c0i = 2 * c[0].imag(), c1r = 2 * c[1].real(), c1i = 2 * c[1].imag();
+      const double c2r = 2 * c[2].real(), c2i = 2 * c[2].imag(), c3r = 2 * c[3].real(), c3i = 2 * c[3].imag();
+      for (std::size_t j = 0; j < n_points; ++j) {
+        f0[j] += c0r * wr[j] - c0i * wi[j];
+        f1[j] += c1r * wr[j] - c1i * wi[j];
+        f2[j] += c2r * wr[j] - c2i * wi[j];
+        f3[j] += c3r * wr[j] - c3i * wi[j];
+        const double r = wr[j] * zr[j] - wi[j] * zi[j];
+        wi[j] = wr[j] * zi[j] + wi[j] * zr[j];
+        wr[j] = r;
+      }
+    }
+  }
+};
+
 }  // namespace
 
 SpectralLayer::SpectralLayer(LayerGeometry geometry, int n_modes) : geometry_(geometry), n_modes_(n_modes) {
@@ -208,34 +298,15 @@ BaseResponse SpectralLayer::base_response(const OrthotropicMaterial& material, c
   }
   modes_used_ = static_cast<int>(coefficients.size());
 
+  // Uniform k = 0 state: sigma_nn = cos(theta) / L, sigma_tn = sin(theta) / L.
+  const BaseSeries series{L, {1.0 / L, 0.0, 0.0, 1.0 / L}, std::move(coefficients)};
+  std::array<std::vector<double>, 4> values = series.evaluate(t_over_h);
   BaseResponse response;
   response.t_over_h = t_over_h;
-  const std::size_t n_points = t_over_h.size();
-  // Uniform k = 0 state: sigma_nn = cos(theta) / L, sigma_tn = sin(theta) / L.
-  std::vector<double> nn0(n_points, 1.0 / L), tn0(n_points, 0.0), nn90(n_points, 0.0), tn90(n_points, 1.0 / L);
-  // exp(i k_m t) by the recurrence z^m, z = exp(2 pi i t / L), vectorised over the points.
-  std::vector<double> zr(n_points), zi(n_points), wr(n_points), wi(n_points);
-  for (std::size_t j = 0; j < n_points; ++j) {
-    zr[j] = wr[j] = std::cos(2.0 * pi * t_over_h[j] / L);
-    zi[j] = wi[j] = std::sin(2.0 * pi * t_over_h[j] / L);
-  }
-  for (const auto& c : coefficients) {
-    const double c0r = 2 * c[0].real(), c0i = 2 * c[0].imag(), c1r = 2 * c[1].real(), c1i = 2 * c[1].imag();
-    const double c2r = 2 * c[2].real(), c2i = 2 * c[2].imag(), c3r = 2 * c[3].real(), c3i = 2 * c[3].imag();
-    for (std::size_t j = 0; j < n_points; ++j) {
-      nn0[j] += c0r * wr[j] - c0i * wi[j];
-      tn0[j] += c1r * wr[j] - c1i * wi[j];
-      nn90[j] += c2r * wr[j] - c2i * wi[j];
-      tn90[j] += c3r * wr[j] - c3i * wi[j];
-      const double r = wr[j] * zr[j] - wi[j] * zi[j];
-      wi[j] = wr[j] * zi[j] + wi[j] * zr[j];
-      wr[j] = r;
-    }
-  }
-  response.nn_normal = std::move(nn0);
-  response.tn_normal = std::move(tn0);
-  response.nn_tangential = std::move(nn90);
-  response.tn_tangential = std::move(tn90);
+  response.nn_normal = std::move(values[0]);
+  response.tn_normal = std::move(values[1]);
+  response.nn_tangential = std::move(values[2]);
+  response.tn_tangential = std::move(values[3]);
   return response;
 }
 
