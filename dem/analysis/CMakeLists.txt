@@ -18,3 +18,5 @@ target_link_libraries(dem_analysis PUBLIC dem_core granular_io Eigen3::Eigen PRI
 # Benchmark (figures, not a test): bench_modes --help
 add_executable(bench_modes bench/bench_modes.cpp)
 target_link_libraries(bench_modes PRIVATE dem_analysis)
+add_executable(bench_prestress bench/bench_prestress.cpp)
+target_link_libraries(bench_prestress PRIVATE dem_analysis)

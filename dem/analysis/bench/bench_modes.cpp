@@ -29,6 +29,19 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// CPU seconds (user + system, all threads) used so far: on a shared machine
+// the wall time alone says little.
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// "12.3 s wall, 20.1 s CPU" since (t0, c0).
+std::string timing(std::chrono::steady_clock::time_point t0, double c0) {
+  return std::to_string(seconds_since(t0)) + " s wall, " + std::to_string(cpu_seconds() - c0) + " s CPU";
+}
+
 // The BLAS / LAPACK libraries actually mapped into the process.
 std::string linked_linear_algebra() {
   std::ifstream maps("/proc/self/maps");
@@ -67,27 +80,30 @@ int main(int argc, char** argv) {
     if (!write.empty()) write_snapshot(write, p);
 
     auto t0 = std::chrono::steady_clock::now();
+    double c0 = cpu_seconds();
     const ModeProblem problem(p, false);
     std::cout << "packing: " << (snapshot.empty() ? "synthetic lattice" : snapshot) << ", " << p.grains.size()
               << " grains, " << p.contacts.size() << " contacts, " << problem.size() << " dofs\n"
-              << "assembly: " << seconds_since(t0) << " s\n";
+              << "assembly: " << timing(t0, c0) << "\n";
     std::cout << "OPENBLAS_NUM_THREADS=" << (std::getenv("OPENBLAS_NUM_THREADS") ? std::getenv("OPENBLAS_NUM_THREADS") : "(unset)")
               << "\n";
 
     Modes low;
     if (lowest > 0) {
       t0 = std::chrono::steady_clock::now();
+      c0 = cpu_seconds();
       low = lowest_modes(problem, lowest);
-      std::cout << "lowest " << lowest << " modes (shift-invert Lanczos, LDL^T): " << seconds_since(t0)
-                << " s, peak RSS " << peak_rss_gb() << " GiB, omega in [" << low.omega()[0] << ", "
+      std::cout << "lowest " << lowest << " modes (shift-invert Lanczos, LDL^T): " << timing(t0, c0)
+                << ", peak RSS " << peak_rss_gb() << " GiB, omega in [" << low.omega()[0] << ", "
                 << low.omega()[lowest - 1] << "] omega0\n";
     }
     if (!skip_dense) {
       t0 = std::chrono::steady_clock::now();
+      c0 = cpu_seconds();
       const Modes all = full_spectrum(problem, !values_only,
                                       solver == "mrrr" ? DenseEigenSolver::mrrr : DenseEigenSolver::divide_and_conquer);
       std::cout << "full spectrum (" << (solver == "mrrr" ? "dsyevr" : "dsyevd") << (values_only ? ", values only" : ", with vectors")
-                << "): " << seconds_since(t0) << " s, peak RSS " << peak_rss_gb() << " GiB, omega in ["
+                << "): " << timing(t0, c0) << ", peak RSS " << peak_rss_gb() << " GiB, omega in ["
                 << all.omega()[0] << ", " << all.omega()[all.omega().size() - 1] << "] omega0\n";
       if (lowest > 0) {
         double worst = 0;
