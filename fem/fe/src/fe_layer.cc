@@ -555,9 +555,14 @@ struct FiniteElementLayer::Impl {
     // Both responses count equally whatever their magnitudes.
     const double n0 = Utilities::MPI::sum(double(err0.norm_sqr()), comm),
                  n1 = Utilities::MPI::sum(double(err1.norm_sqr()), comm);
+    const double power = options.size_weight < 0 ? double(options.degree) : options.size_weight;
     Vector<float> indicator(tria->n_active_cells());
-    for (unsigned i = 0; i < indicator.size(); ++i)
-      indicator[i] = float(std::sqrt(err0[i] * err0[i] / n0 + err1[i] * err1[i] / n1));
+    for (const auto& cell : tria->active_cell_iterators()) {
+      if (!cell->is_locally_owned()) continue;
+      const unsigned i = cell->active_cell_index();
+      indicator[i] = float(std::sqrt(err0[i] * err0[i] / n0 + err1[i] * err1[i] / n1) *
+                           std::pow(cell->diameter(), power));
+    }
     parallel::distributed::GridRefinement::refine_and_coarsen_fixed_number(*tria, indicator,
                                                                            options.refine_fraction, 0.0);
     tria->execute_coarsening_and_refinement();

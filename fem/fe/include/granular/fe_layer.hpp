@@ -21,7 +21,11 @@ struct FiniteElementOptions {
   unsigned coarse_cells_per_h = 4;     // initial mesh: this many square-ish cells per h, both ways
   unsigned max_adaptive_cycles = 12;   // Kelly-driven refinement cycles at most
   double refine_fraction = 0.3;        // fraction of cells refined per cycle
-  double profile_tolerance = 1e-4;     // stop when the base profile moves less than this * peak
+  // Kelly indicator times (cell size)^size_weight (negative: the degree).  The
+  // base tractions see local errors through a smooth dual weight ~ h^p, so the
+  // non-converging energy at the point force must not take all the refinement.
+  double size_weight = -1;
+  double profile_tolerance = 5e-4;     // stop when the base profile moves less than this * peak
   unsigned probe_points = 141;         // base points used for the convergence test
   bool periodic = true;                // false: free lateral sides (wide-domain mode)
   Solver solver = Solver::automatic;
