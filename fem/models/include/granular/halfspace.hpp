@@ -56,8 +56,9 @@ private:
 };
 
 // The half-space as a layer model: stresses at depth depth_over_h (unit h)
-// below the loaded surface, as a base profile (sigma_nn = nn, sigma_tn = -tn).
-// The sum rules hold at every depth (over an infinite t range).
+// below the loaded surface, as a base profile (sigma_nn = nn, sigma_tn = -tn),
+// for a point force (no load width, no periodicity).  The sum rules hold at
+// every depth over the whole line (sigma_tn has 1/t^2 tails).
 class HalfSpaceModel : public LayerModel {
 public:
   explicit HalfSpaceModel(double depth_over_h = 1.0);  // throws if depth <= 0 or not finite
