@@ -10,15 +10,18 @@
 #endif
 
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 
 using namespace granular;
 
 namespace {
 
-void print(const char* label, const FitResult& r, const OrthotropicMaterial& truth) {
-  std::printf("%-16s %6zu evaluations  %8.3f ms/evaluation (model)  total %7.3f s  chi2/dof %.3f\n", label,
-              r.evaluations, 1e3 * r.model_seconds / double(r.evaluations), r.seconds, r.chi2_per_dof);
+double cpu_seconds() { return double(std::clock()) / CLOCKS_PER_SEC; }
+
+void print(const char* label, const FitResult& r, const OrthotropicMaterial& truth, double cpu) {
+  std::printf("%-16s %6zu evaluations  %8.3f ms/evaluation (model)  total %7.3f s wall, %7.3f s cpu  chi2/dof %.3f\n",
+              label, r.evaluations, 1e3 * r.model_seconds / double(r.evaluations), r.seconds, cpu, r.chi2_per_dof);
   const Parameters p = parameters_of(r.material), t = parameters_of(truth);
   for (int a = 0; a < 4; ++a)
     std::printf("  %-11s fit %9.5f +- %8.5f   true %9.5f   (%+.2f sigma)\n", parameter_names[a], p[a],
@@ -52,17 +55,28 @@ int main(int argc, char** argv) {
     options.seed = o.seed;
     {
       ProfileMisfit spectral(data, layer_model_factory("spectral"));
-      print("spectral", OrthotropicFit(options).fit(spectral), o.material);
+      const double cpu = cpu_seconds();
+      const FitResult r = OrthotropicFit(options).fit(spectral);
+      print("spectral", r, o.material, cpu_seconds() - cpu);
     }
     if (fe_model_available()) {
       ProfileMisfit fem(data, layer_model_factory("fem")), spectral(data, layer_model_factory("spectral"));
-      print("spectral+fem", OrthotropicFit(options).fit(fem, spectral), o.material);
+      double cpu = cpu_seconds();
+      const FitResult r = OrthotropicFit(options).fit(fem, spectral);
+      print("spectral+fem", r, o.material, cpu_seconds() - cpu);
+      std::printf("  of which fem: %zu evaluations, %.3f s in the model (the first one adapts the mesh)\n",
+                  fem.evaluations(), fem.model_seconds());
+      // Re-solves on the adapted mesh: the cost of one more FE evaluation.
+      const double before = fem.model_seconds();
+      fem.chi2(r.material);
+      std::printf("  one fem evaluation on the adapted mesh: %.3f s\n", fem.model_seconds() - before);
       if (!skip_fe_only) {
         FitOptions fe_options = options;
         fe_options.n_starts = 2;
         fe_options.n_screen = 16;
         ProfileMisfit fem_only(data, layer_model_factory("fem"));
-        print("fem only", OrthotropicFit(fe_options).fit(fem_only), o.material);
+        cpu = cpu_seconds();
+        print("fem only", OrthotropicFit(fe_options).fit(fem_only), o.material, cpu_seconds() - cpu);
       }
     }
     return 0;

@@ -8,7 +8,7 @@ namespace {
 constexpr double pi = 3.14159265358979323846;
 }
 
-const std::array<const char*, 4> parameter_names = {"G_over_E1", "E2_over_E1", "nu21", "tau_deg"};
+const std::array<const char*, 4> parameter_names = {{"G_over_E1", "E2_over_E1", "nu21", "tau_deg"}};
 
 OrthotropicMaterial material_at(const SearchPoint& x) {
   OrthotropicMaterial m;
@@ -21,11 +21,11 @@ OrthotropicMaterial material_at(const SearchPoint& x) {
 
 SearchPoint search_point_of(const OrthotropicMaterial& m) {
   m.validate();
-  return {std::log(m.G_over_E1), std::log(m.E2_over_E1), std::atanh(m.nu21 / std::sqrt(m.E2_over_E1)),
-          m.tau_deg * pi / 180.0};
+  return {{std::log(m.G_over_E1), std::log(m.E2_over_E1), std::atanh(m.nu21 / std::sqrt(m.E2_over_E1)),
+           m.tau_deg * pi / 180.0}};
 }
 
-Parameters parameters_of(const OrthotropicMaterial& m) { return {m.G_over_E1, m.E2_over_E1, m.nu21, m.tau_deg}; }
+Parameters parameters_of(const OrthotropicMaterial& m) { return {{m.G_over_E1, m.E2_over_E1, m.nu21, m.tau_deg}}; }
 
 OrthotropicMaterial material_of(const Parameters& p) {
   OrthotropicMaterial m;

@@ -47,7 +47,7 @@ SearchPoint bobyqa(ProfileMisfit& misfit, SearchPoint x, double xtol, int max_ev
   opt.set_ftol_rel(1e-14);
   opt.set_maxeval(max_evaluations);
   auto objective = [](unsigned, const double* x, double*, void* data) {
-    return safe_chi2(*static_cast<ProfileMisfit*>(data), material_at({x[0], x[1], x[2], x[3]}));
+    return safe_chi2(*static_cast<ProfileMisfit*>(data), material_at({{x[0], x[1], x[2], x[3]}}));
   };
   opt.set_min_objective(objective, &misfit);
   std::vector<double> v(x.begin(), x.end());
@@ -58,14 +58,14 @@ SearchPoint bobyqa(ProfileMisfit& misfit, SearchPoint x, double xtol, int max_ev
   } catch (const nlopt::roundoff_limited&) {
     // The best point so far is in v: at this precision it is the optimum.
   }
-  return {v[0], v[1], v[2], v[3]};
+  return {{v[0], v[1], v[2], v[3]}};
 }
 
 // Finite-difference steps in the canonical parameters: relative for the
 // moduli, absolute for nu21 and tau (deg); small enough for the central
 // difference to be exact to ~1e-6, large enough to stay above solver noise.
 Parameters fd_steps(const Parameters& p) {
-  return {1e-3 * p[0], 1e-3 * p[1], 1e-3 * std::max(0.1, std::abs(p[2])), 0.02};
+  return {{1e-3 * p[0], 1e-3 * p[1], 1e-3 * std::max(0.1, std::abs(p[2])), 0.02}};
 }
 
 // d residuals / d canonical parameters, one column per parameter.
@@ -107,8 +107,8 @@ OrthotropicMaterial OrthotropicFit::global_search(ProfileMisfit& misfit,
   auto in = [&](double lo, double hi) { return lo + (hi - lo) * u(rng); };
   std::vector<std::pair<double, SearchPoint>> screened;
   for (int i = 0; i < options_.n_screen; ++i) {
-    const SearchPoint x{in(std::log(0.02), std::log(2.0)), in(std::log(0.1), std::log(10.0)), in(-1.5, 1.5),
-                        in(-pi / 2, pi / 2)};
+    const SearchPoint x{{in(std::log(0.02), std::log(2.0)), in(std::log(0.1), std::log(10.0)), in(-1.5, 1.5),
+                         in(-pi / 2, pi / 2)}};
     screened.emplace_back(safe_chi2(misfit, material_at(x)), x);
   }
   std::sort(screened.begin(), screened.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
