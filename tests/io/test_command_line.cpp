@@ -47,6 +47,16 @@ TEST(CommandLine, BadInputThrowsUsageError) {
   EXPECT_THROW(cli.parse(2, a4), UsageError);
   const char* a5[] = {"prog", "stray"};
   EXPECT_THROW(cli.parse(2, a5), UsageError);
+  // The message names the option once, with its dashes.
+  CommandLine dashed("prog", "test");
+  dashed.option("--x", "a number", x);
+  const char* a6[] = {"prog", "--x", "abc"};
+  try {
+    dashed.parse(3, a6);
+    ADD_FAILURE();
+  } catch (const UsageError& e) {
+    EXPECT_EQ(std::string(e.what()), "--x: 'abc' is not a number");
+  }
 }
 
 TEST(CommandLine, HelpListsEveryOptionWithItsDefault) {

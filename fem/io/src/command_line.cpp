@@ -38,8 +38,13 @@ std::vector<double> parse_range(const std::string& text, const std::string& what
 CommandLine::CommandLine(std::string program, std::string summary)
     : program_(std::move(program)), summary_(std::move(summary)) {}
 
+namespace {
+// Options may be declared as "theta" or "--theta"; messages and matching use "--theta".
+std::string dashed(const std::string& name) { return name.rfind("--", 0) == 0 ? name : "--" + name; }
+}  // namespace
+
 void CommandLine::add(Option o) {
-  if (o.name.rfind("--", 0) != 0) o.name = "--" + o.name;
+  o.name = dashed(o.name);
   options_.push_back(std::move(o));
 }
 
@@ -53,22 +58,22 @@ void CommandLine::option(const std::string& name, const std::string& help, std::
 
 void CommandLine::option(const std::string& name, const std::string& help, double& target) {
   add({name, help, "X", format_double(target), false,
-       [&target, name](const std::string& v) { target = parse_number(v, "--" + name); }});
+       [&target, flag = dashed(name)](const std::string& v) { target = parse_number(v, flag); }});
 }
 
 void CommandLine::option(const std::string& name, const std::string& help, int& target) {
-  add({name, help, "N", std::to_string(target), false, [&target, name](const std::string& v) {
-         const double x = parse_number(v, "--" + name);
-         if (x != std::floor(x) || std::abs(x) > 2e9) throw UsageError("--" + name + ": '" + v + "' is not an integer");
+  add({name, help, "N", std::to_string(target), false, [&target, flag = dashed(name)](const std::string& v) {
+         const double x = parse_number(v, flag);
+         if (x != std::floor(x) || std::abs(x) > 2e9) throw UsageError(flag + ": '" + v + "' is not an integer");
          target = int(x);
        }});
 }
 
 void CommandLine::option(const std::string& name, const std::string& help, unsigned long& target) {
-  add({name, help, "N", std::to_string(target), false, [&target, name](const std::string& v) {
-         const double x = parse_number(v, "--" + name);
+  add({name, help, "N", std::to_string(target), false, [&target, flag = dashed(name)](const std::string& v) {
+         const double x = parse_number(v, flag);
          if (x != std::floor(x) || x < 0 || x > 1.8e19)
-           throw UsageError("--" + name + ": '" + v + "' is not a non-negative integer");
+           throw UsageError(flag + ": '" + v + "' is not a non-negative integer");
          target = static_cast<unsigned long>(std::strtoull(v.c_str(), nullptr, 10));
        }});
 }
@@ -76,12 +81,12 @@ void CommandLine::option(const std::string& name, const std::string& help, unsig
 void CommandLine::option(const std::string& name, const std::string& help, std::vector<double>& target) {
   std::string def;
   for (std::size_t i = 0; i < target.size(); ++i) def += (i ? "," : "") + format_double(target[i]);
-  add({name, help, "X,Y,...", def, false, [&target, name](const std::string& v) {
+  add({name, help, "X,Y,...", def, false, [&target, flag = dashed(name)](const std::string& v) {
          target.clear();
          std::string item;
          std::istringstream in(v);
-         while (std::getline(in, item, ',')) target.push_back(parse_number(item, "--" + name));
-         if (target.empty()) throw UsageError("--" + name + ": empty list");
+         while (std::getline(in, item, ',')) target.push_back(parse_number(item, flag));
+         if (target.empty()) throw UsageError(flag + ": empty list");
        }});
 }
 
@@ -94,8 +99,7 @@ void CommandLine::positional(const std::string& name, const std::string& help,
 }
 
 bool CommandLine::given(const std::string& name) const {
-  const std::string n = name.rfind("--", 0) == 0 ? name : "--" + name;
-  return std::find(given_.begin(), given_.end(), n) != given_.end();
+  return std::find(given_.begin(), given_.end(), dashed(name)) != given_.end();
 }
 
 std::string CommandLine::usage() const {
