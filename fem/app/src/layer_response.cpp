@@ -64,7 +64,7 @@ std::vector<double> profile_points(int n, double width) {
   return t;
 }
 
-int run(int argc, char** argv) {
+int run(int argc, char** argv, std::unique_ptr<MpiSession>& mpi) {
   Arguments a;
   CommandLine cli("layer-response",
                   "Base profiles sigma_nn(t), sigma_tn(t) (sigma h / F0) of an orthotropic layer of thickness h on a "
@@ -93,6 +93,7 @@ int run(int argc, char** argv) {
   cli.flag("quiet", "no progress lines on stderr", a.quiet);
   if (!cli.parse(argc, argv)) return 0;
   check(a, cli);
+  mpi = std::make_unique<MpiSession>(argc, argv);  // after the checks: bad input fails fast
 
   const bool root = MpiSession::rank() == 0;
   const std::vector<double> t = profile_points(a.points, a.geometry.width_over_h);
@@ -159,8 +160,6 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return run_main("layer-response", [&] {
-    MpiSession mpi(argc, argv);
-    return run(argc, argv);
-  });
+  std::unique_ptr<MpiSession> mpi;
+  return run_main("layer-response", [&] { return run(argc, argv, mpi); });
 }

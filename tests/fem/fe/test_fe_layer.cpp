@@ -164,49 +164,55 @@ TEST(FiniteElementLayer, ConvergenceRateUnderUniformRefinement) {
 }
 
 // Near the load of a thick layer (depth d << h) the stress is the half-plane
-// one, up to the base correction, which vanishes like (d/h)^2 (DESIGN.md).
-// Convergence study behind the tolerance: the deviation from the half-plane
-// must fall by ~4 from d = 0.2 to 0.1 (it is the finite thickness, not FE
-// error), and the FE stress matches the exact layer (SpectralLayer::stress)
-// to 1e-3 of the local stress at these depths.
+// one (Flamant for the isotropic material, the Lekhnitskii solution for the
+// anisotropic one) plus the smooth correction of the base and the periodic
+// images.  Convergence study (SpectralLayer vs HalfSpace, d = 0.2, 0.1, 0.05,
+// fem/fe/README.md): scaled by the local level 2 F0 / (pi r), the correction is
+// ~0.4 d in tt, ~d^2 in tn and ~d^3 in nn (it vanishes with the surface
+// tractions and, by equilibrium, with the first n-derivative of nn).  So the
+// tolerance is C d^m per component plus the FE error, which is measured
+// directly against the exact layer's interior stress (SpectralLayer::stress).
 TEST(FiniteElementLayer, InteriorStressesNearTheLoadMatchTheHalfPlane) {
   FiniteElementOptions o;
   o.size_weight = 0;  // plain Kelly: refine toward the load, where these points are
   o.max_adaptive_cycles = 7;
   o.profile_tolerance = 1e-300;
+  const double theta = 30.0;
   for (const auto& m : {isotropic, rotated}) {
+    const bool is_isotropic = m.describe() == isotropic.describe();
     FiniteElementLayer fe(LayerGeometry{}, o);
     fe.base_response(m, grid(41));
     const HalfSpace halfplane(m);
     const SpectralLayer exact;
     for (double phi_deg : {0.0, 35.0, -35.0}) {
-      double deviation[2];
+      double tt_deviation[2];
       const double depths[2] = {0.2, 0.1};
       for (int k = 0; k < 2; ++k) {
-        const double r = depths[k] / std::cos(phi_deg * pi / 180), phi = phi_deg * pi / 180;
-        const double t = r * std::sin(phi), n = 1.0 - depths[k];
-        const double theta = 30.0;
+        const double d = depths[k], phi = phi_deg * pi / 180, r = d / std::cos(phi);
+        const double t = r * std::sin(phi), n = 1.0 - d, scale = 2 / (pi * r);
         const PlaneStress s = fe.stress(theta, t, n);
-        // Flamant (isotropic): radial stress 2 F0 cos(phi - theta) / (pi r), compression positive.
-        PlaneStress reference = halfplane.stress(theta, t, depths[k]);
-        if (m.describe() == isotropic.describe()) {
-          const double srr = 2 * std::cos(phi - theta * pi / 180) / (pi * r);
+        PlaneStress reference = halfplane.stress(theta, t, d);
+        if (is_isotropic) {  // Flamant: radial stress 2 F0 cos(phi - theta) / (pi r), compression positive
+          const double srr = scale * std::cos(phi - theta * pi / 180);
           reference = {srr * std::sin(phi) * std::sin(phi), srr * std::cos(phi) * std::cos(phi),
                        -srr * std::sin(phi) * std::cos(phi)};
         }
-        const double scale = std::hypot(reference.nn, reference.tn, reference.tt);
-        deviation[k] = std::max({std::abs(s.tt - reference.tt), std::abs(s.nn - reference.nn),
-                                 std::abs(s.tn - reference.tn)}) / scale;
         const PlaneStress layer = exact.stress(m, theta, t, n);
         const double fe_error = std::max({std::abs(s.tt - layer.tt), std::abs(s.nn - layer.nn),
                                           std::abs(s.tn - layer.tn)}) / scale;
-        EXPECT_LT(fe_error, 2e-3) << m.describe() << " phi " << phi_deg << " d " << depths[k];
+        EXPECT_LT(fe_error, 2e-3) << m.describe() << " phi " << phi_deg << " d " << d;
+        const std::string where = m.describe() + " phi " + std::to_string(phi_deg) + " d " + std::to_string(d);
+        EXPECT_LT(std::abs(s.tt - reference.tt) / scale, 0.6 * d + 2e-3) << where;
+        EXPECT_LT(std::abs(s.tn - reference.tn) / scale, 1.0 * d * d + 2e-3) << where;
+        EXPECT_LT(std::abs(s.nn - reference.nn) / scale, 1.2 * d * d * d + 2e-3) << where;
+        tt_deviation[k] = std::abs(s.tt - reference.tt) / scale;
       }
-      std::printf("[ figures  ] %s phi=%g: deviation from the half-plane %.2e (d=0.2), %.2e (d=0.1), ratio %.2f\n",
-                  m.describe().c_str(), phi_deg, deviation[0], deviation[1], deviation[0] / deviation[1]);
-      EXPECT_LT(deviation[1], 0.03) << m.describe() << " phi " << phi_deg;
-      EXPECT_GT(deviation[0] / deviation[1], 2.5) << m.describe() << " phi " << phi_deg;
-      EXPECT_LT(deviation[0] / deviation[1], 6.0) << m.describe() << " phi " << phi_deg;
+      // The leading (tt) correction is linear in d: halving d about halves it.
+      const double ratio = tt_deviation[0] / tt_deviation[1];
+      std::printf("[ figures  ] %s phi=%g: tt deviation from the half-plane %.3e (d=0.2), %.3e (d=0.1)\n",
+                  m.describe().c_str(), phi_deg, tt_deviation[0], tt_deviation[1]);
+      EXPECT_GT(ratio, 1.4) << m.describe() << " phi " << phi_deg;
+      EXPECT_LT(ratio, 2.4) << m.describe() << " phi " << phi_deg;
     }
   }
 }
@@ -255,7 +261,7 @@ TEST(FiniteElementLayer, VtuFieldIsWritten) {
   fe.write_vtu(path, 30.0);
   FILE* f = std::fopen(path.c_str(), "r");
   ASSERT_NE(f, nullptr);
-  char head[64] = {};
+  char head[512] = {};
   ASSERT_GT(std::fread(head, 1, sizeof head - 1, f), 0u);
   std::fclose(f);
   EXPECT_NE(std::string(head).find("VTKFile"), std::string::npos);
