@@ -8,3 +8,6 @@ add_library(dem_core
   src/vtu.cpp)
 target_include_directories(dem_core PUBLIC include)
 target_link_libraries(dem_core PUBLIC granular_io Eigen3::Eigen)
+# sqrt without errno handling: the inner contact loop inlines it (no NaN or
+# result changes; sqrt is never given a negative argument there).
+target_compile_options(dem_core PRIVATE -fno-math-errno)

@@ -46,9 +46,9 @@ ContactForces compute_contact_forces(const Packing& p, const ForceEvaluation& ho
       vt = -rvx * ny + rvy * nx - (li * a.omega + lj * b.omega);
     }
     double xi = c.elongation;
-    const PairForce f = pair_force(law, delta, vn, vt,
-                                   sqrt_reduced_mass(inverse_mass(a.mass, a.fixed), inverse_mass(b.mass, b.fixed)),
-                                   0.0, xi);
+    const double gamma = normal_damping(
+        law, sqrt_reduced_mass(inverse_mass(a.mass, a.fixed), inverse_mass(b.mass, b.fixed)));
+    const PairForce f = pair_force(law, delta, vn, vt, gamma, 0.0, xi);
     c.fn = f.fn;
     c.ft = f.ft;
     c.elongation = xi;

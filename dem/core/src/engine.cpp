@@ -134,6 +134,10 @@ void Engine::rebuild() {
   if (rebuilds_ % renumber_every_ == 0) renumber();
   cells_.build(x_, y_, r_, invm_, width_, skin_, max_radius_, pairs_);
   xi_.assign(pairs_.j.size(), 0.0);
+  gamma_.resize(pairs_.j.size());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::int32_t k = pairs_.start[i]; k < pairs_.start[i + 1]; ++k)
+      gamma_[k] = normal_damping(law_, sqrt_reduced_mass(invm_[i], invm_[pairs_.j[k]]));
   if (!history.empty())
     for (std::size_t i = 0; i < n; ++i) {
       const auto& h = history[id_[i]];
@@ -174,7 +178,7 @@ void Engine::compute_forces(double* __restrict fx, double* __restrict fy, double
   const double* __restrict vy = vy_.data();
   const double* __restrict w = w_.data();
   const double* __restrict r = r_.data();
-  const double* __restrict invm = invm_.data();
+  const double* __restrict gamma = gamma_.data();
   const std::int32_t* __restrict start = pairs_.start.data();
   const std::int32_t* __restrict pj = pairs_.j.data();
   const double* __restrict shift = pairs_.shift.data();
@@ -182,7 +186,7 @@ void Engine::compute_forces(double* __restrict fx, double* __restrict fy, double
   const PairLaw law = law_;
   const double dt = dt_;
   for (std::size_t i = 0; i < n; ++i) {
-    const double xi0 = x[i], yi0 = y[i], ri = r[i], vxi = vx[i], vyi = vy[i], wi = w[i], invmi = invm[i];
+    const double xi0 = x[i], yi0 = y[i], ri = r[i], vxi = vx[i], vyi = vy[i], wi = w[i];
     double fxi = 0, fyi = 0, tqi = 0;
     for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
       const std::int32_t j = pj[k];
@@ -204,7 +208,7 @@ void Engine::compute_forces(double* __restrict fx, double* __restrict fy, double
         vn = rvx * nx + rvy * ny;
         vt = -rvx * ny + rvy * nx - (li * wi + lj * w[j]);
       }
-      const PairForce f = pair_force(law, delta, vn, vt, sqrt_reduced_mass(invmi, invm[j]), Static ? 0.0 : dt, xi);
+      const PairForce f = pair_force(law, delta, vn, vt, gamma[k], Static ? 0.0 : dt, xi);
       if (!Static) xis[k] = xi;
       const double Fx = f.fn * nx - f.ft * ny, Fy = f.fn * ny + f.ft * nx;  // on j
       fx[j] += Fx;

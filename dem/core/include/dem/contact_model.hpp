@@ -34,12 +34,15 @@ struct PairForce {
   double fn, ft;
 };
 
+// gamma_n of a pair from sqrt of its reduced mass.
+inline double normal_damping(const PairLaw& law, double sqrt_meff) { return law.two_zeta_sqrt_kn * sqrt_meff; }
+
 // One evaluation.  delta > 0 is the overlap, vn, vt the normal and tangential
-// relative velocities (zero for a static evaluation), sqrt_meff sqrt of the
-// reduced mass, xi the elongation (updated in place: += vt dt, then capped).
-inline PairForce pair_force(const PairLaw& law, double delta, double vn, double vt, double sqrt_meff,
-                            double dt, double& xi) {
-  double fn = law.kn * delta - law.two_zeta_sqrt_kn * sqrt_meff * vn;
+// relative velocities (zero for a static evaluation), gamma_n the pair's
+// normal damping, xi the elongation (updated in place: += vt dt, then capped).
+inline PairForce pair_force(const PairLaw& law, double delta, double vn, double vt, double gamma_n, double dt,
+                            double& xi) {
+  double fn = law.kn * delta - gamma_n * vn;
   if (fn < 0) fn = 0;
   xi += vt * dt;
   const double cap = law.mu * fn / law.kt;

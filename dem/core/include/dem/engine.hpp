@@ -131,7 +131,8 @@ private:
 
   NeighborList cells_;
   PairList pairs_;
-  std::vector<double> xi_;  // elongation per pair of pairs_
+  std::vector<double> xi_;     // elongation per pair of pairs_
+  std::vector<double> gamma_;  // normal damping per pair
   bool need_rebuild_ = true;
   std::vector<double> sfx_, sfy_, stq_;  // scratch for static_residual
 
