@@ -69,8 +69,9 @@ Outcome fit_one(const std::vector<std::string>& arguments, const Settings& s, co
   FitOptions options;
   options.seed = s.seed;
   options.correlated_noise = !s.independent_noise;
-  // FE alone is ~100x dearer per evaluation: fewer, but still several, starts.
+  // FE alone is ~1000x dearer per evaluation: Levenberg-Marquardt from fewer starts.
   const bool fe_only = s.model == "fem";
+  if (fe_only) options.local_search = FitOptions::LocalSearch::levenberg_marquardt;
   options.n_starts = s.starts > 0 ? s.starts : (fe_only ? 2 : options.n_starts);
   options.n_screen = s.screen > 0 ? s.screen : (fe_only ? 16 : options.n_screen);
   options.n_screen = std::max(options.n_screen, options.n_starts);

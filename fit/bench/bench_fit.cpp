@@ -10,14 +10,18 @@
 #endif
 
 #include <cstdio>
-#include <ctime>
+#include <sys/resource.h>
 #include <iostream>
 
 using namespace granular;
 
 namespace {
 
-double cpu_seconds() { return double(std::clock()) / CLOCKS_PER_SEC; }
+double cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) + 1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
 
 void print(const char* label, const FitResult& r, const OrthotropicMaterial& truth, double cpu) {
   std::printf("%-16s %6zu evaluations  %8.3f ms/evaluation (model)  total %7.3f s wall, %7.3f s cpu  chi2/dof %.3f\n",
@@ -55,9 +59,16 @@ int main(int argc, char** argv) {
     options.seed = o.seed;
     {
       ProfileMisfit spectral(data, layer_model_factory("spectral"));
-      const double cpu = cpu_seconds();
+      double cpu = cpu_seconds();
       const FitResult r = OrthotropicFit(options).fit(spectral);
       print("spectral", r, o.material, cpu_seconds() - cpu);
+      FitOptions lm = options;
+      lm.local_search = FitOptions::LocalSearch::levenberg_marquardt;
+      lm.n_starts = 2;
+      lm.n_screen = 16;
+      ProfileMisfit spectral_lm(data, layer_model_factory("spectral"));
+      cpu = cpu_seconds();
+      print("spectral (LM)", OrthotropicFit(lm).fit(spectral_lm), o.material, cpu_seconds() - cpu);
     }
     if (fe_model_available()) {
       ProfileMisfit fem(data, layer_model_factory("fem")), spectral(data, layer_model_factory("spectral"));
@@ -72,6 +83,7 @@ int main(int argc, char** argv) {
       std::printf("  one fem evaluation on the adapted mesh: %.3f s\n", fem.model_seconds() - before);
       if (!skip_fe_only) {
         FitOptions fe_options = options;
+        fe_options.local_search = FitOptions::LocalSearch::levenberg_marquardt;
         fe_options.n_starts = 2;
         fe_options.n_screen = 16;
         ProfileMisfit fem_only(data, layer_model_factory("fem"));

@@ -61,6 +61,59 @@ SearchPoint bobyqa(ProfileMisfit& misfit, SearchPoint x, double xtol, int max_ev
   return {{v[0], v[1], v[2], v[3]}};
 }
 
+// Levenberg-Marquardt in the admissible coordinates (every step admissible).
+// Stops when chi2 changes by less than ftol relatively or no step helps.
+SearchPoint levenberg_marquardt(ProfileMisfit& misfit, SearchPoint x, double ftol, int max_evaluations) {
+  auto residuals = [&](const SearchPoint& y) -> Eigen::VectorXd {
+    try {
+      const auto v = misfit.residuals(material_at(y));
+      return Eigen::Map<const Eigen::VectorXd>(v.data(), long(v.size()));
+    } catch (const std::exception&) {  // a material the model cannot solve: a rejected step
+      return Eigen::VectorXd::Constant(long(misfit.n_residuals()), std::numeric_limits<double>::quiet_NaN());
+    }
+  };
+  const std::size_t budget_end = misfit.evaluations() + std::size_t(max_evaluations);
+  Eigen::VectorXd r = residuals(x);
+  double chi2 = r.squaredNorm(), lambda = 1e-3;
+  while (misfit.evaluations() + 5 <= budget_end) {
+    Eigen::MatrixXd J(r.size(), 4);
+    for (int a = 0; a < 4; ++a) {
+      SearchPoint y = x;
+      y[a] += 1e-5;
+      J.col(a) = (residuals(y) - r) / 1e-5;
+    }
+    const Eigen::Matrix4d A = J.transpose() * J;
+    const Eigen::Vector4d g = J.transpose() * r;
+    bool improved = false;
+    double previous = chi2;
+    for (int attempt = 0; attempt < 8 && !improved && misfit.evaluations() < budget_end; ++attempt) {
+      Eigen::Matrix4d damped = A;
+      damped.diagonal() *= 1.0 + lambda;
+      const Eigen::Vector4d step = damped.ldlt().solve(-g);
+      SearchPoint y = x;
+      for (int a = 0; a < 4; ++a) y[a] += step[a];
+      const Eigen::VectorXd r_trial = residuals(y);
+      if (r_trial.allFinite() && r_trial.squaredNorm() < chi2) {
+        x = y;
+        r = r_trial;
+        chi2 = r_trial.squaredNorm();
+        lambda = std::max(1e-7, lambda / 4);
+        improved = true;
+      } else {
+        lambda *= 8;
+      }
+    }
+    if (!improved || previous - chi2 <= ftol * chi2) break;
+  }
+  return x;
+}
+
+SearchPoint local_search(const FitOptions& options, ProfileMisfit& misfit, const SearchPoint& x, bool final) {
+  if (options.local_search == FitOptions::LocalSearch::levenberg_marquardt)
+    return levenberg_marquardt(misfit, x, final ? 1e-10 : 1e-6, options.max_local_evaluations);
+  return bobyqa(misfit, x, final ? options.polish_xtol : options.start_xtol, options.max_local_evaluations);
+}
+
 // Finite-difference steps in the canonical parameters: relative for the
 // moduli, absolute for nu21 and tau (deg); small enough for the central
 // difference to be exact to ~1e-6, large enough to stay above solver noise.
@@ -116,8 +169,7 @@ OrthotropicMaterial OrthotropicFit::global_search(ProfileMisfit& misfit,
   OrthotropicMaterial best;
   double best_chi2 = std::numeric_limits<double>::infinity();
   for (int s = 0; s < options_.n_starts; ++s) {
-    const SearchPoint x = bobyqa(misfit, screened[std::size_t(s)].second, options_.start_xtol,
-                                 options_.max_local_evaluations);
+    const SearchPoint x = local_search(options_, misfit, screened[std::size_t(s)].second, false);
     const OrthotropicMaterial m = material_at(x).canonical();
     const double c = safe_chi2(misfit, m);
     if (start_optima) start_optima->push_back(m);
@@ -135,8 +187,7 @@ OrthotropicMaterial OrthotropicFit::global_search(ProfileMisfit& misfit,
 }
 
 OrthotropicMaterial OrthotropicFit::polish(ProfileMisfit& misfit, const OrthotropicMaterial& start) const {
-  const SearchPoint x = bobyqa(misfit, search_point_of(start.canonical()), options_.polish_xtol,
-                               options_.max_local_evaluations);
+  const SearchPoint x = local_search(options_, misfit, search_point_of(start.canonical()), true);
   return material_at(x).canonical();
 }
 

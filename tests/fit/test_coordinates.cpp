@@ -14,7 +14,7 @@ TEST(AdmissibleCoordinates, EveryPointIsAdmissibleEvenFarOut) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-12.0, 12.0);
   for (int i = 0; i < 2000; ++i) {
-    const SearchPoint x{u(rng), u(rng), u(rng), u(rng)};
+    const SearchPoint x{{u(rng), u(rng), u(rng), u(rng)}};
     const OrthotropicMaterial m = material_at(x);
     ASSERT_TRUE(m.admissible()) << m.describe();
     EXPECT_LT(m.nu12() * m.nu21, 1.0);

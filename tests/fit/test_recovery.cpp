@@ -83,6 +83,22 @@ TEST(Recovery, NoiseFreeDataAreFittedExactly) {
   EXPECT_LT(r.chi2, 1e-14);
 }
 
+TEST(Recovery, LevenbergMarquardtSearchOfExpensiveModelsFindsTheSameOptimum) {
+  // The local search used with FE alone (few starts, LM on the residuals)
+  // against the BOBYQA multistart, on the same noisy data.
+  const ProfileSet data = test::synthetic_set({0.3, 0.6, 0.3, 20}, 8);
+  FitOptions lm;
+  lm.local_search = FitOptions::LocalSearch::levenberg_marquardt;
+  lm.n_starts = 2;
+  lm.n_screen = 16;
+  ProfileMisfit misfit(data, layer_model_factory("spectral"));
+  const FitResult a = OrthotropicFit(lm).fit(misfit);
+  const FitResult b = fit_spectral(data, 1);
+  const Parameters pa = parameters_of(a.material), pb = parameters_of(b.material);
+  for (int i = 0; i < 4; ++i) EXPECT_LT(std::abs(difference(pa, pb, i)), 0.02 * b.uncertainty.error[i]);
+  EXPECT_LT(a.evaluations, 150u);  // what makes a 30 s FE-only fit possible
+}
+
 TEST(Recovery, GivenAsTheTwinTheAnswerIsCanonical) {
   // Data generated from the twin (E2 > E1) are reported with E2 <= E1.
   const OrthotropicMaterial canonical{0.3, 0.6, 0.3, 20};

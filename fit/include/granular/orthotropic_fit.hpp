@@ -16,6 +16,12 @@
 namespace granular {
 
 struct FitOptions {
+  // Local searches: BOBYQA (derivative-free, ~100 evaluations; for the cheap
+  // spectral model), or Levenberg-Marquardt on the residuals with a
+  // forward-difference Jacobian (~5 evaluations per iteration, converges in
+  // a few iterations; for an expensive model such as FE alone).
+  enum class LocalSearch { bobyqa, levenberg_marquardt };
+  LocalSearch local_search = LocalSearch::bobyqa;
   unsigned long seed = 1;
   int n_screen = 48;          // random admissible materials ranked by chi2
   int n_starts = 5;           // local searches from the best of them
@@ -59,7 +65,7 @@ public:
 
   // Global stage; the best canonical material over all starts.
   OrthotropicMaterial global_search(ProfileMisfit& misfit, std::vector<OrthotropicMaterial>* start_optima = nullptr) const;
-  // Local derivative-free polish (BOBYQA) from start.
+  // Local polish from start (the options' local search, tight tolerance).
   OrthotropicMaterial polish(ProfileMisfit& misfit, const OrthotropicMaterial& start) const;
   // Gauss-Newton on the residuals of `record` (an expensive model), with the
   // Jacobian of the cheap `surrogate`: one record evaluation per iteration.
