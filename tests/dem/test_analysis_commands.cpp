@@ -82,6 +82,13 @@ TEST_F(AnalysisCommands, BadInputFailsWithoutOutput) {
   std::ofstream(dir_ + "/garbage.snap") << "not a snapshot\n";
   EXPECT_EQ(run(run_modes_command, {"modes", dir_ + "/garbage.snap", "--out", out}), 1);
   EXPECT_FALSE(file_exists(out + "/modes.csv"));
+  // A layer that did not come to rest has no harmonic analysis.
+  Packing flowing = read_snapshot(snapshot());
+  flowing.meta.set("status", "flowing");
+  write_snapshot(dir_ + "/flowing.snap", flowing);
+  EXPECT_EQ(run(run_micro_command, {"micro", dir_ + "/flowing.snap", "--out", out, "--no-plot"}), 1);
+  EXPECT_EQ(run(run_modes_command, {"modes", dir_ + "/flowing.snap", "--out", out, "--no-plot"}), 1);
+  EXPECT_FALSE(file_exists(out + "/micro_summary.csv"));
 }
 
 }  // namespace

@@ -45,9 +45,9 @@ struct ResponseOptions {
   // resolves F0 / (number of base grains).
   RelaxOptions relax = [] {
     RelaxOptions r;
-    r.rest.force = 1e-6;
-    r.rest.torque = 1e-6;
-    r.rest.kinetic_energy = 1e-14;
+    r.rest.force = 1e-7;
+    r.rest.torque = 1e-7;
+    r.rest.kinetic_energy = 1e-16;
     r.max_steps = 200000;
     r.flow_distance = 0.5;
     return r;
