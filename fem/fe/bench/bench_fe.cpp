@@ -11,11 +11,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 
 using namespace granular;
 
 namespace {
 
+double cpu() { return double(std::clock()) / CLOCKS_PER_SEC; }
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 std::vector<double> grid(int n, double width) {
@@ -115,12 +117,13 @@ int main(int argc, char** argv) {
     const OrthotropicMaterial others[3] = {{0.2, 0.5, 0.2, -30.0}, {0.45, 0.9, 0.25, 60.0}, {0.3, 0.6, 0.3, 21.0}};
     for (const auto& other : others) {
       start = now();
+      const double start_cpu = cpu();
       r = fe.base_response(other, t);
-      const double resolve = now() - start;
+      const double resolve = now() - start, resolve_cpu = cpu() - start_cpu;
       const BaseResponse exact_other = spectral.base_response(other, t);
-      std::printf("re-solve %-40s %.3f s (assembly %.3f, solve %.3f), err/peak %.2e\n", other.describe().c_str(),
-                  resolve, fe.statistics().assembly_seconds, fe.statistics().solve_seconds,
-                  profile_error(r, exact_other));
+      std::printf("re-solve %-40s %.3f s wall, %.3f s cpu (assembly %.3f, solve %.3f), err/peak %.2e\n",
+                  other.describe().c_str(), resolve, resolve_cpu, fe.statistics().assembly_seconds,
+                  fe.statistics().solve_seconds, profile_error(r, exact_other));
     }
 
     const int repeat = 2000;
