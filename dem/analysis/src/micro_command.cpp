@@ -4,6 +4,7 @@
 #include "dem/micro.hpp"
 #include "dem/snapshot.hpp"
 #include "dem/table.hpp"
+#include "static_check.hpp"
 #include "statistics.hpp"
 
 #include "granular/atomic_file.hpp"
@@ -179,6 +180,7 @@ int micro_main(int argc, const char* const* argv) {
   std::vector<Sample> samples;
   for (std::size_t k = 0; k < files.size(); ++k) {
     const Packing p = read_snapshot(files[k]);
+    require_static(p, files[k]);
     Sample s{files[k], preparation_of(p), p.meta.get_or("seed", "unknown"), p.alpha_deg, {}};
     try {
       s.micro = analyse_microstructure(p, o);

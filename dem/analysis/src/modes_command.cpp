@@ -9,6 +9,7 @@
 #include "dem/modes.hpp"
 #include "dem/snapshot.hpp"
 #include "dem/table.hpp"
+#include "static_check.hpp"
 
 #include "granular/atomic_file.hpp"
 #include "granular/command_line.hpp"
@@ -217,6 +218,7 @@ int modes_main(int argc, const char* const* argv) {
     const std::string dir = files.size() == 1 ? out : out + "/" + stem(files[k]);
     std::cerr << "modes: " << k + 1 << "/" << files.size() << " " << files[k] << "\n";
     const Packing p = read_snapshot(files[k]);
+    require_static(p, files[k]);
     try {
       results.push_back(analyse(p, files[k], dir, s, cl.invocation()));
     } catch (const UsageError&) {
