@@ -53,7 +53,8 @@ def fabric(directory, summary):
     _, rows = read_table(os.path.join(directory, "micro_angles.csv"))
     groups = sorted({(r["preparation"], num(r["alpha_deg"])) for r in rows}, key=lambda g: (g[0], g[1]))
     n = len(groups)
-    fig, axes = plt.subplots(1, n, figsize=(3.4 * n, 3.6), subplot_kw={"projection": "polar"}, squeeze=False)
+    fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 4.2), subplot_kw={"projection": "polar"}, squeeze=False,
+                             constrained_layout=True)
     for ax, (prep, alpha) in zip(axes[0], groups):
         sel = [r for r in rows if r["preparation"] == prep and num(r["alpha_deg"]) == alpha]
         # angle from n (up), positive toward +t: polar theta measured from the

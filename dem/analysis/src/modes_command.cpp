@@ -52,7 +52,14 @@ std::size_t grain_index(const Packing& p, const ModesSettings& s) {
       if (p.grains[k].id == s.grain_id) return k;
     throw UsageError("no grain with id " + std::to_string(s.grain_id));
   }
-  return surface_grain_near(p, std::isnan(s.at) ? 0.5 * p.width : s.at, 3);
+  // Held by three contacts if any surface grain is (DESIGN.md), else by two:
+  // the linear response cannot push a grain out of its seat.
+  const double x = std::isnan(s.at) ? 0.5 * p.width : s.at;
+  try {
+    return surface_grain_near(p, x, 3);
+  } catch (const std::runtime_error&) {
+    return surface_grain_near(p, x, 2);
+  }
 }
 
 struct Result {
@@ -188,7 +195,8 @@ int modes_main(int argc, const char* const* argv) {
   cl.option("--out", "output folder", out);
   cl.option("--response", "decompose the linear response to F0 at angle theta (deg, |theta| < 90) on the modes", theta);
   cl.option("--F0", "overload, in <m> g", s.F0);
-  cl.option("--grain", "id of the loaded grain (default: surface grain with >= 3 contacts nearest to --at)", s.grain_id);
+  cl.option("--grain", "id of the loaded grain (default: surface grain with >= 3 (else 2) contacts nearest to --at)",
+            s.grain_id);
   cl.option("--at", "t position of the default loaded grain (default: width / 2)", s.at);
   cl.option("--lowest", "only the K lowest modes, by sparse shift-invert (0: all, dense LAPACK)", s.lowest);
   cl.option("--response-modes", "first number of lowest modes (shift-invert) for c_i, doubled until they hold 70 %",
