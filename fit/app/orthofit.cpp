@@ -72,7 +72,7 @@ Outcome fit_one(const std::vector<std::string>& arguments, const Settings& s, co
   // FE alone is ~1000x dearer per evaluation: Levenberg-Marquardt from fewer starts.
   const bool fe_only = s.model == "fem";
   if (fe_only) options.local_search = FitOptions::LocalSearch::levenberg_marquardt;
-  options.n_starts = s.starts > 0 ? s.starts : (fe_only ? 2 : options.n_starts);
+  options.n_starts = s.starts > 0 ? s.starts : (fe_only ? 1 : options.n_starts);
   options.n_screen = s.screen > 0 ? s.screen : (fe_only ? 16 : options.n_screen);
   options.n_screen = std::max(options.n_screen, options.n_starts);
   if (!s.quiet) options.progress = [](const std::string& line) { std::cerr << "orthofit: " << line << "\n"; };
@@ -213,7 +213,7 @@ int main(int argc, char** argv) {
     cli.flag("scan", "fit every subfolder (one alpha each) of the folder given", s.scan);
     cli.option("table", "--scan: also write the table of parameters vs alpha to this CSV", s.table);
     cli.option("seed", "seed of the global stage's start points", s.seed);
-    cli.option("starts", "local searches of the global stage (0: 5, or 2 with --model fem)", s.starts);
+    cli.option("starts", "local searches of the global stage (0: 5, or 1 with --model fem)", s.starts);
     cli.option("screen", "random materials screened for the starts (0: 48, or 16 with --model fem)", s.screen);
     cli.flag("independent-noise", "treat data points as independent (default: noise correlated by the cg kernel)",
              s.independent_noise);

@@ -64,11 +64,12 @@ int main(int argc, char** argv) {
       print("spectral", r, o.material, cpu_seconds() - cpu);
       FitOptions lm = options;
       lm.local_search = FitOptions::LocalSearch::levenberg_marquardt;
-      lm.n_starts = 2;
+      lm.n_starts = 1;
       lm.n_screen = 16;
       ProfileMisfit spectral_lm(data, layer_model_factory("spectral"));
       cpu = cpu_seconds();
-      print("spectral (LM)", OrthotropicFit(lm).fit(spectral_lm), o.material, cpu_seconds() - cpu);
+      const FitResult r_lm = OrthotropicFit(lm).fit(spectral_lm);
+      print("spectral (LM)", r_lm, o.material, cpu_seconds() - cpu);
     }
     if (fe_model_available()) {
       ProfileMisfit fem(data, layer_model_factory("fem")), spectral(data, layer_model_factory("spectral"));
@@ -84,11 +85,12 @@ int main(int argc, char** argv) {
       if (!skip_fe_only) {
         FitOptions fe_options = options;
         fe_options.local_search = FitOptions::LocalSearch::levenberg_marquardt;
-        fe_options.n_starts = 2;
+        fe_options.n_starts = 1;
         fe_options.n_screen = 16;
         ProfileMisfit fem_only(data, layer_model_factory("fem"));
         cpu = cpu_seconds();
-        print("fem only", OrthotropicFit(fe_options).fit(fem_only), o.material, cpu_seconds() - cpu);
+        const FitResult r_fe = OrthotropicFit(fe_options).fit(fem_only);
+        print("fem only", r_fe, o.material, cpu_seconds() - cpu);
       }
     }
     return 0;
