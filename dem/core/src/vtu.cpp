@@ -36,7 +36,13 @@ void write_vtu(const std::string& path, const Packing& p) {
       out << "\n</DataArray>\n";
     };
     out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
-    out << "<!-- alpha_deg " << format_double(p.alpha_deg) << ", width " << format_double(p.width) << " -->\n";
+    out << "<!-- dem packing: alpha_deg " << format_double(p.alpha_deg) << ", width " << format_double(p.width);
+    for (const auto& [k, v] : p.meta.entries()) {
+      std::string text = v;  // "--" may not appear inside an XML comment
+      for (auto at = text.find("--"); at != std::string::npos; at = text.find("--", at)) text.replace(at, 2, "- -");
+      out << ", " << k << " " << text;
+    }
+    out << " -->\n";
     out << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << np << "\" NumberOfCells=\"" << ng + nc << "\">\n";
     out << "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
     for (const Grain& g : p.grains) out << format_double(g.x) << ' ' << format_double(g.y) << " 0\n";
