@@ -102,6 +102,24 @@ TEST(Modes, ShiftInvertFindsTheLowestModesOfTheDenseSpectrum) {
   }
 }
 
+TEST(Modes, LowestModesGiveTheSameN70AsTheFullSpectrum) {
+  // The command decomposes the response on the lowest K modes only: their
+  // c_i are those of the complete set (same normalisation |M^1/2 u|).
+  const Packing p = small_layer();
+  const ModeProblem problem(p, false);
+  const LinearResponse r = linear_response(p, p.grains.size() - 3, 0.0, -1.0);
+  Eigen::VectorXd u(problem.size());
+  for (std::size_t g = 0; g < p.grains.size(); ++g)
+    if (const long d = problem.dofs().first(g); d >= 0) u.segment<3>(d) << r.ux[g], r.uy[g], r.urot[g];
+  const Modes all = full_spectrum(problem), low = lowest_modes(problem, 30);
+  const Eigen::VectorXd c_all = mode_coefficients(problem, all, u), c_low = mode_coefficients(problem, low, u);
+  for (int m = 0; m < 30; ++m) EXPECT_NEAR(std::abs(c_low[m]), std::abs(c_all[m]), 1e-8) << "mode " << m;
+  const ModeShare a = mode_share(all.omega(), c_all), b = mode_share(low.omega(), c_low);
+  ASSERT_TRUE(a.reached && b.reached);
+  EXPECT_EQ(a.n, b.n);
+  EXPECT_NEAR(a.omega, b.omega, 1e-10);
+}
+
 TEST(Modes, ModeShareCountsModesInFrequencyOrderUntilTheFractionIsExceeded) {
   Eigen::VectorXd omega(5), c(5);
   omega << 0.1, 0.2, 0.3, 0.4, 0.5;
