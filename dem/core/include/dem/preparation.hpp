@@ -41,9 +41,9 @@ struct PrepareOptions {
   // GG: grains enter at random t, spacing apart from every grain still in flight,
   // drop_gap above the local surface, with zero velocity.
   double gg_spacing = 2.0;
-  double gg_drop_gap = 0.5;
+  double gg_drop_gap = 0.25;
   double gg_settle_speed = 0.3;  // a grain slower than this (sqrt(g d)) has settled...
-  double gg_settle_time = 2.0;   // ...or after this long in flight
+  double gg_settle_time = 1.5;   // ...or after this long in flight
   // RL: showers of grains placed at random, without overlap, at volume
   // fraction rl_rain_phi, just above the growing surface, released together.
   int rl_showers = 4;
