@@ -22,6 +22,12 @@ using namespace granular;
 
 namespace {
 
+// Output files may name folders that do not exist yet.
+void make_parent_folder(const std::string& path) {
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty()) make_directories(parent.string());
+}
+
 struct Settings {
   std::string model;
   std::string json, plot, profiles_out, table;
@@ -219,6 +225,8 @@ int main(int argc, char** argv) {
              s.independent_noise);
     cli.flag("quiet", "no progress lines on stderr", s.quiet);
     if (!cli.parse(argc, argv)) return 0;
+    for (const std::string* path : {&s.json, &s.plot, &s.table})
+      if (!path->empty()) make_parent_folder(*path);
     if (s.model != "spectral" && s.model != "fem" && s.model != "spectral+fem")
       throw UsageError("--model must be spectral, fem or spectral+fem, got '" + s.model + "'");
     if ((s.model == "fem" || s.model == "spectral+fem") && !fe_model_available())
