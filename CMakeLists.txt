@@ -26,7 +26,11 @@ add_compile_options(-Wall -Wextra -g0)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
-find_package(MPI COMPONENTS CXX)
+# Open MPI's process-lifetime allocations drown LeakSanitizer's reports: the
+# sanitizer build leaves MPI out (the MPI paths are tested in the Release build).
+if(NOT GRANULAR_SANITIZE)
+  find_package(MPI COMPONENTS CXX)
+endif()
 find_package(NLopt REQUIRED)
 find_package(GTest REQUIRED)
 if(GRANULAR_WITH_DEALII)
