@@ -200,3 +200,17 @@ TEST(Response, LoadGrainFollowsTheRule) {
     EXPECT_FALSE(p.grains[lp.grain].fixed);
   }
 }
+
+// Far above the angle of repose (about 20 deg for mu = 0.5) no static layer exists: the
+// preparation must end, within its budget, with the status "flowing".
+TEST(StaticLayerLimit, SteepLayerIsReportedAsFlowing) {
+  PrepareOptions o;
+  o.protocol = Protocol::RL;
+  o.grains = 120;
+  o.alpha_deg = 40;
+  o.relax.max_steps = 100000;
+  const Preparation p = prepare_layer(o);
+  EXPECT_EQ(p.status, RelaxStatus::flowing);
+  EXPECT_EQ(p.packing.meta.get("status"), "flowing");
+  EXPECT_LE(p.relaxation_steps, o.relax.max_steps);
+}
