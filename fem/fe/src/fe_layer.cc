@@ -154,6 +154,7 @@ struct FiniteElementLayer::Impl {
   // Elementary parts per cell level (all cells of a level are the same rectangle):
   // K_cell = sum_{a<=b} D_ab part[a,b].
   std::map<unsigned, std::array<FullMatrix<double>, 6>> parts;
+  std::map<unsigned, FullMatrix<double>> cell_matrices;  // the current material's
   double coarse_dx = 0, coarse_dy = 0;
 
   SparsityPattern serial_pattern;
@@ -259,7 +260,7 @@ struct FiniteElementLayer::Impl {
     for (auto& v : solution_owned) v.reinit(owned, comm);
     assemble_loads();
     for (const auto& cell : dof->active_cell_iterators())
-      if (cell->is_locally_owned()) elementary_parts(cell);
+      if (cell->is_locally_owned()) cache_elementary_parts(cell);
     build_base_trace();
 
     stats.n_dofs = dof->n_dofs();
@@ -268,10 +269,9 @@ struct FiniteElementLayer::Impl {
     mesh_ready = true;
   }
 
-  const std::array<FullMatrix<double>, 6>& elementary_parts(const DoFHandler<2>::active_cell_iterator& cell) {
+  void cache_elementary_parts(const DoFHandler<2>::active_cell_iterator& cell) {
     const unsigned level = cell->level();
-    auto found = parts.find(level);
-    if (found != parts.end()) return found->second;
+    if (parts.count(level)) return;
     const double dx = cell->vertex(1)[0] - cell->vertex(0)[0], dy = cell->vertex(2)[1] - cell->vertex(0)[1];
     const double scale = std::pow(0.5, double(level));
     if (std::abs(dx - coarse_dx * scale) > 1e-12 * coarse_dx || std::abs(dy - coarse_dy * scale) > 1e-12 * coarse_dy)
@@ -294,15 +294,18 @@ struct FiniteElementLayer::Impl {
             p[k](i, j) += w * v;
           }
     }
-    return parts.emplace(level, std::move(p)).first->second;
+    parts.emplace(level, std::move(p));
   }
 
-  FullMatrix<double> cell_matrix(const DoFHandler<2>::active_cell_iterator& cell) {
-    const auto& p = elementary_parts(cell);
+  // The material's cell matrix for every level of the mesh, from the parts.
+  void combine_parts() {
     const double coef[6] = {D[0][0], D[1][1], D[2][2], D[0][1], D[0][2], D[1][2]};
-    FullMatrix<double> k(p[0].m(), p[0].n());
-    for (unsigned i = 0; i < 6; ++i) k.add(coef[i], p[i]);
-    return k;
+    cell_matrices.clear();
+    for (const auto& [level, p] : parts) {
+      FullMatrix<double> k(p[0].m(), p[0].n());
+      for (unsigned i = 0; i < 6; ++i) k.add(coef[i], p[i]);
+      cell_matrices.emplace(level, std::move(k));
+    }
   }
 
   // Unit surface loads: a nodal force at the vertex t = 0, or a uniform traction
@@ -319,7 +322,6 @@ struct FiniteElementLayer::Impl {
         continue;
       const double x0 = cell->vertex(2)[0], x1 = cell->vertex(3)[0];
       std::array<Vector<double>, 2> local{{Vector<double>(n), Vector<double>(n)}};
-      bool touched = false;
       if (a == 0) {
         if (std::abs(x0) > 1e-12 * geometry.width_over_h) continue;
         // Top-left vertex of exactly one cell is at t = 0.
@@ -328,7 +330,6 @@ struct FiniteElementLayer::Impl {
           if (fe->system_to_component_index(i).first == 1) local[0](i) = -1.0;  // F = -n
           else local[1](i) = 1.0;                                               // F = +t
         }
-        touched = true;
       } else {
         const double lo = std::max(x0, -a / 2), hi = std::min(x1, a / 2);
         if (!(hi > lo)) continue;
@@ -342,9 +343,7 @@ struct FiniteElementLayer::Impl {
             else local[1](i) += w * phi;
           }
         }
-        touched = true;
       }
-      if (!touched) continue;
       cell->get_dof_indices(dofs);
       for (unsigned r = 0; r < 2; ++r) {
         constraints.distribute_local_to_global(local[r], dofs, load_solve[r]);
@@ -379,13 +378,10 @@ struct FiniteElementLayer::Impl {
     matrix = 0;
     const unsigned n = fe->n_dofs_per_cell();
     std::vector<types::global_dof_index> dofs(n);
-    std::map<unsigned, FullMatrix<double>> by_level;
     for (const auto& cell : dof->active_cell_iterators()) {
       if (!cell->is_locally_owned()) continue;
-      auto it = by_level.find(cell->level());
-      if (it == by_level.end()) it = by_level.emplace(cell->level(), cell_matrix(cell)).first;
       cell->get_dof_indices(dofs);
-      constraints.distribute_local_to_global(it->second, dofs, matrix);
+      constraints.distribute_local_to_global(cell_matrices.at(cell->level()), dofs, matrix);
     }
   }
 
@@ -393,6 +389,7 @@ struct FiniteElementLayer::Impl {
     material = m;
     D = m.stiffness_voigt();
     auto start = std::chrono::steady_clock::now();
+    combine_parts();
     std::array<TrilinosWrappers::MPI::Vector, 2> u;
     for (auto& v : u) v.reinit(owned, comm);
     stats.cg_iterations = 0;
@@ -451,16 +448,13 @@ struct FiniteElementLayer::Impl {
     std::vector<types::global_dof_index> dofs(n);
     std::array<TrilinosWrappers::MPI::Vector, 2> residual;
     for (auto& v : residual) v.reinit(owned, comm);
-    std::map<unsigned, FullMatrix<double>> by_level;
     Vector<double> u_local(n), r_local(n);
     for (const auto& cell : dof->active_cell_iterators()) {
       if (!cell->is_locally_owned()) continue;
-      auto it = by_level.find(cell->level());
-      if (it == by_level.end()) it = by_level.emplace(cell->level(), cell_matrix(cell)).first;
       cell->get_dof_indices(dofs);
       for (unsigned r = 0; r < 2; ++r) {
         cell->get_dof_values(solution[r], u_local);
-        it->second.vmult(r_local, u_local);
+        cell_matrices.at(cell->level()).vmult(r_local, u_local);
         conforming.distribute_local_to_global(r_local, dofs, residual[r]);
       }
     }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 using namespace granular;
 
@@ -35,6 +36,9 @@ TEST(FiniteElementMpi, DistributedEqualsSerial) {
                      std::abs(a.nn_tangential[i] - b.nn_tangential[i]),
                      std::abs(a.tn_tangential[i] - b.tn_tangential[i])});
   }
+  if (MpiSession::rank() == 0)
+    std::printf("[ figures  ] %lu dofs on %d processes: max |distributed - serial| = %.2e of the peak, %u CG iterations\n",
+                serial.statistics().n_dofs, MpiSession::size(), diff / peak, distributed.statistics().cg_iterations);
   // CG to 1e-12 relative residual: the profiles agree far below the 1e-3 accuracy target.
   EXPECT_LT(diff / peak, 1e-8);
   // Sum rules on the distributed base: F0 cos(theta), F0 sin(theta) for theta = 0, 90.
