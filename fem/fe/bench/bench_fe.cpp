@@ -115,17 +115,26 @@ int main(int argc, char** argv) {
     row("default", fe, r, exact);
     std::printf("first call (adaptation included): %.3f s, %u cycles\n", first, fe.statistics().cycles);
     const OrthotropicMaterial others[3] = {{0.2, 0.5, 0.2, -30.0}, {0.45, 0.9, 0.25, 60.0}, {0.3, 0.6, 0.3, 21.0}};
-    for (const auto& other : others) {
-      start = now();
-      const double start_cpu = cpu();
-      r = fe.base_response(other, t);
-      const double resolve = now() - start, resolve_cpu = cpu() - start_cpu;
-      const BaseResponse exact_other = spectral.base_response(other, t);
-      std::printf("re-solve %-40s %.3f s wall, %.3f s cpu (assembly %.3f, solve %.3f), err/peak %.2e\n",
-                  other.describe().c_str(), resolve, resolve_cpu, fe.statistics().assembly_seconds,
-                  fe.statistics().solve_seconds, profile_error(r, exact_other));
+    auto resolves = [&](FiniteElementLayer& layer) {
+      for (const auto& other : others) {
+        const double start_wall = now(), start_cpu = cpu();
+        const BaseResponse ro = layer.base_response(other, t);
+        const double wall = now() - start_wall, cpu_time = cpu() - start_cpu;
+        std::printf("re-solve (%s) %-40s %.3f s wall, %.3f s cpu (assembly %.3f, solve %.3f, cg it %u), err/peak %.2e\n",
+                    layer.statistics().solver.c_str(), other.describe().c_str(), wall, cpu_time,
+                    layer.statistics().assembly_seconds, layer.statistics().solve_seconds,
+                    layer.statistics().cg_iterations, profile_error(ro, spectral.base_response(other, t)));
+      }
+    };
+    resolves(fe);
+    if (!skip_amg) {
+      FiniteElementOptions amg_options = o;
+      amg_options.solver = FiniteElementOptions::Solver::cg_amg;
+      FiniteElementLayer amg(geometry, amg_options);
+      amg.base_response(m, t);
+      std::printf("CG+AMG default mesh: %lu dofs\n", amg.statistics().n_dofs);
+      resolves(amg);
     }
-
     const int repeat = 2000;
     start = now();
     for (int i = 0; i < repeat; ++i) spectral.base_response(m, t);
