@@ -31,10 +31,31 @@ void NeighborList::bin(const std::vector<double>& x, const std::vector<double>& 
   for (std::size_t i = 0; i < n; ++i) cell_grains_[fill[cell_of_[i]]++] = std::int32_t(i);
 }
 
+namespace {
+// Morton (Z-order) key: the bits of cx and cy interleaved.
+std::uint64_t morton(std::uint32_t cx, std::uint32_t cy) {
+  const auto spread = [](std::uint64_t v) {
+    v &= 0xffffffffull;
+    v = (v | (v << 16)) & 0x0000ffff0000ffffull;
+    v = (v | (v << 8)) & 0x00ff00ff00ff00ffull;
+    v = (v | (v << 4)) & 0x0f0f0f0f0f0f0f0full;
+    v = (v | (v << 2)) & 0x3333333333333333ull;
+    v = (v | (v << 1)) & 0x5555555555555555ull;
+    return v;
+  };
+  return spread(cx) | (spread(cy) << 1);
+}
+}  // namespace
+
 std::vector<std::int32_t> NeighborList::cell_order(const std::vector<double>& x, const std::vector<double>& y,
                                                    double width, double cell_size) {
   bin(x, y, width, cell_size);
-  return cell_grains_;
+  std::vector<std::uint64_t> key(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    key[i] = morton(std::uint32_t(cell_of_[i] % ncx_), std::uint32_t(cell_of_[i] / ncx_));
+  std::vector<std::int32_t> order = cell_grains_;  // already grouped by cell, in index order
+  std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return key[a] < key[b]; });
+  return order;
 }
 
 void NeighborList::build(const std::vector<double>& x, const std::vector<double>& y,

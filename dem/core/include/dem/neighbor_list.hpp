@@ -21,8 +21,8 @@ public:
   void build(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& radius,
              const std::vector<double>& inverse_mass, double width, double skin, double max_radius,
              PairList& out);
-  // Grain indices sorted by cell (row-major along t, then n): the renumbering
-  // that keeps neighbours close in memory.
+  // Grain indices sorted by cell along a Morton (Z-order) space-filling curve:
+  // the renumbering that keeps neighbours close in memory.
   std::vector<std::int32_t> cell_order(const std::vector<double>& x, const std::vector<double>& y, double width,
                                        double cell_size);
 
