@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -70,6 +71,22 @@ TEST_F(AnalysisCommands, ModesWritesSpectrumAndResponseShare) {
   EXPECT_NE(modes.find("mode,omega,lambda,Q,c,c2_cumulative"), std::string::npos);
   EXPECT_TRUE(file_exists(out + "/dos.csv"));
   EXPECT_TRUE(file_exists(out + "/modes_summary.csv"));
+}
+
+TEST_F(AnalysisCommands, ModesScanResumesFinishedSnapshots) {
+  std::system(("cp '" + snapshot() + "' '" + dir_ + "/second.snap'").c_str());
+  const std::string out = dir_ + "/scan";
+  const std::vector<std::string> args{"modes", snapshot(), dir_ + "/second.snap", "--out", out, "--no-plot"};
+  ASSERT_EQ(run(run_modes_command, args), 0);
+  const std::string summary = read(out + "/modes_summary.csv");
+  std::remove((out + "/layer/modes.csv").c_str());
+  std::remove((out + "/second/summary.csv").c_str());  // as if interrupted during the second
+  ASSERT_EQ(run(run_modes_command, args), 0);
+  EXPECT_FALSE(file_exists(out + "/layer/modes.csv"));  // the first was kept, not recomputed
+  EXPECT_TRUE(file_exists(out + "/second/summary.csv"));
+  std::string again = read(out + "/modes_summary.csv");
+  // Same table except the timings of the recomputed snapshot.
+  EXPECT_EQ(summary.substr(0, summary.find("second.snap")), again.substr(0, again.find("second.snap")));
 }
 
 TEST_F(AnalysisCommands, BadInputFailsWithoutOutput) {

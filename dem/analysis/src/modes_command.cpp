@@ -16,6 +16,8 @@
 #include "granular/plot.hpp"
 
 #include <chrono>
+#include <fstream>
+#include <sstream>
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -60,6 +62,23 @@ std::size_t grain_index(const Packing& p, const ModesSettings& s) {
   } catch (const std::runtime_error&) {
     return surface_grain_near(p, x, 2);
   }
+}
+
+// The data row of a one-row summary table written by this command, or
+// nothing if the file is missing or was written by another command.
+std::optional<std::vector<std::string>> finished_row(const std::string& path, const std::string& command) {
+  std::ifstream in(path);
+  std::string line, last;
+  bool same_command = false;
+  while (std::getline(in, line)) {
+    if (line == "# command: " + command) same_command = true;
+    else if (!line.empty() && line[0] != '#') last = line;
+  }
+  if (!same_command || last.empty()) return std::nullopt;
+  std::vector<std::string> cells;
+  std::stringstream cells_text(last);
+  for (std::string cell; std::getline(cells_text, cell, ',');) cells.push_back(cell);
+  return cells;
 }
 
 struct Result {
@@ -219,44 +238,54 @@ int modes_main(int argc, const char* const* argv) {
   if (s.solver != "dc" && s.solver != "mrrr") throw UsageError("--solver must be dc or mrrr");
   if (s.grain_id >= 0 && files.size() > 1) throw UsageError("--grain needs a single snapshot");
 
-  make_directories(out);
-  std::vector<Result> results;
-  std::vector<std::string> dirs;
-  for (std::size_t k = 0; k < files.size(); ++k) {
-    const std::string dir = files.size() == 1 ? out : out + "/" + stem(files[k]);
-    std::cerr << "modes: " << k + 1 << "/" << files.size() << " " << files[k] << "\n";
-    const Packing p = read_snapshot(files[k]);
-    require_static(p, files[k]);
-    try {
-      results.push_back(analyse(p, files[k], dir, s, cl.invocation()));
-    } catch (const UsageError&) {
-      throw;
-    } catch (const std::exception& e) {
-      throw std::runtime_error(files[k] + ": " + e.what());
-    }
-    dirs.push_back(dir);
-    const Result& r = results.back();
-    std::cerr << "  " << r.dofs << " dofs, " << r.modes << " modes in " << r.seconds << " s";
-    if (r.loaded_id >= 0)
-      std::cerr << "; response on " << r.vector_modes << " modes (" << r.response_seconds << " s, sum c^2 = " << r.captured
-                << "), n70 = " << r.n70 << ", omega70 = " << r.omega70;
-    std::cerr << "\n";
-  }
   Header h;
   h.set("kind", "vibration-modes-summary");
   h.set("source", "dem");
   h.set("prestress", s.prestress ? "normal" : "none");
   if (s.theta_deg) h.set("theta_deg", *s.theta_deg);
   h.set("command", cl.invocation());
-  Table t(h, {"file", "preparation", "alpha_deg", "n_dofs", "n_modes", "zero_modes", "negative_modes", "omega_min",
-              "omega_max", "loaded_grain_id", "c_modes", "n70", "omega70", "captured_c2", "seconds", "response_seconds"});
-  for (const Result& r : results) {
-    t.row().add(r.file).add(r.preparation).add(r.alpha_deg).add(double(r.dofs)).add(double(r.modes));
-    t.add(double(r.zero_modes)).add(double(r.negative_modes)).add(r.omega_min).add(r.omega_max);
-    t.add(double(r.loaded_id)).add(double(r.vector_modes)).add(double(r.n70)).add(r.omega70).add(r.captured);
-    t.add(r.seconds).add(r.response_seconds);
+  const std::vector<std::string> columns{"file", "preparation", "alpha_deg", "n_dofs", "n_modes", "zero_modes",
+                                         "negative_modes", "omega_min", "omega_max", "loaded_grain_id", "c_modes",
+                                         "n70", "omega70", "captured_c2", "seconds", "response_seconds"};
+  make_directories(out);
+  Table summary(h, columns);
+  std::vector<std::string> dirs;
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    const std::string dir = files.size() == 1 ? out : out + "/" + stem(files[k]);
+    dirs.push_back(dir);
+    std::cerr << "modes: " << k + 1 << "/" << files.size() << " " << files[k];
+    // A snapshot finished by the same command before (its summary.csv is
+    // written last) is not computed again: an interrupted scan resumes.
+    if (const auto cells = finished_row(dir + "/summary.csv", cl.invocation()); cells && cells->size() == columns.size()) {
+      std::cerr << ": done before, kept\n";
+      summary.add_row(*cells);
+      continue;
+    }
+    std::cerr << "\n";
+    const Packing p = read_snapshot(files[k]);
+    require_static(p, files[k]);
+    Result r;
+    try {
+      r = analyse(p, files[k], dir, s, cl.invocation());
+    } catch (const UsageError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw std::runtime_error(files[k] + ": " + e.what());
+    }
+    std::cerr << "  " << r.dofs << " dofs, " << r.modes << " modes in " << r.seconds << " s";
+    if (r.loaded_id >= 0)
+      std::cerr << "; response on " << r.vector_modes << " modes (" << r.response_seconds << " s, sum c^2 = " << r.captured
+                << "), n70 = " << r.n70 << ", omega70 = " << r.omega70;
+    std::cerr << "\n";
+    Table one(h, columns);
+    one.row().add(r.file).add(r.preparation).add(r.alpha_deg).add(double(r.dofs)).add(double(r.modes));
+    one.add(double(r.zero_modes)).add(double(r.negative_modes)).add(r.omega_min).add(r.omega_max);
+    one.add(double(r.loaded_id)).add(double(r.vector_modes)).add(double(r.n70)).add(r.omega70).add(r.captured);
+    one.add(r.seconds).add(r.response_seconds);
+    one.write(dir + "/summary.csv");
+    summary.add_row(*finished_row(dir + "/summary.csv", cl.invocation()));
   }
-  t.write(out + "/modes_summary.csv");
+  summary.write(out + "/modes_summary.csv");
   if (!no_plot) {
     std::vector<std::string> args{out + "/modes.png", out + "/modes_summary.csv"};
     args.insert(args.end(), dirs.begin(), dirs.end());

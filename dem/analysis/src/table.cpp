@@ -23,6 +23,12 @@ Table& Table::add(const std::string& text) {
   return *this;
 }
 
+Table& Table::add_row(const std::vector<std::string>& cells) {
+  row();
+  for (const auto& c : cells) add(c);
+  return *this;
+}
+
 void Table::write(const std::string& path) const {
   for (const auto& r : rows_)
     if (r.size() != columns_.size()) throw std::logic_error(path + ": ragged table row");

@@ -17,6 +17,8 @@ public:
   Table& row();
   Table& add(double value);
   Table& add(const std::string& text);
+  // A whole row of cells already formatted (e.g. copied from a finished run).
+  Table& add_row(const std::vector<std::string>& cells);
   void write(const std::string& path) const;  // throws if a row is ragged or I/O fails
 
 private:
