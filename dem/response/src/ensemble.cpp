@@ -27,6 +27,9 @@ void write_record(const std::string& path, const RealizationRecord& r) {
     out << "# index: " << r.index << "\n# seed: " << r.seed << "\n";
     out << "# status: " << (r.at_rest ? "static" : "flowing") << "\n";
     out << "# h: " << format_double(r.h) << "\n# width: " << format_double(r.width) << "\n";
+    out << "# F0_over_mg: " << format_double(r.F0) << "\n";
+    out << "# columns: response theta_deg load_t load_id ok steps load_ux load_uy n_base reason; then n_base rows"
+           " base_t dF_t/F0 dF_n/F0\n";
     out << "# positions: " << r.positions << "\n# missing_positions: " << r.missing_positions << "\n";
     out << "# wall_seconds: " << format_double(r.wall_seconds) << "\n";
     for (const BaseResponse& b : r.responses) {
@@ -93,6 +96,7 @@ RealizationRecord read_record(const std::string& path) {
     r.positions = std::stoi(h.at("positions"));
     r.missing_positions = std::stoi(h.at("missing_positions"));
     r.wall_seconds = std::stod(h.at("wall_seconds"));
+    r.F0 = std::stod(h.at("F0_over_mg"));
   } catch (const std::exception&) {
     fail("missing or bad header key");
   }
@@ -104,6 +108,7 @@ RealizationRecord read_record(const std::string& path) {
 RealizationRecord respond_packing(const Packing& packing, const ResponseSetup& s, double offset) {
   RealizationRecord rec;
   rec.at_rest = true;
+  rec.F0 = s.response.F0;
   rec.width = packing.width;
   rec.h = packing.meta.number_or("h_over_d", 0);
   if (!(rec.h > 0)) rec.h = layer_thickness(packing);
@@ -277,6 +282,7 @@ EnsembleSummary run_ensemble(const EnsembleOptions& o) {
         po.progress = nullptr;
         const Preparation prep = prepare_layer(po);
         RealizationRecord rec;
+        rec.F0 = o.setup.response.F0;
         if (prep.status == RelaxStatus::at_rest) {
           Random rng(derive_seed(po.seed, 2));
           rec = respond_packing(prep.packing, o.setup, rng.uniform(0, prep.packing.width));
