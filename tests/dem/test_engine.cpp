@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 using namespace granular::dem;
 
@@ -151,6 +152,7 @@ TEST(Conservation, UndampedFrictionlessEnergyErrorIsSmallAndScalesAsDtSquared) {
   law.restitution = 1;
   const double dt = default_time_step(law, 4 * 0.4 * 0.4);
   const double e1 = max_energy_error(dt, 3.0), e2 = max_energy_error(dt / 2, 3.0);
+  std::printf("max relative energy error: %.3g at dt, %.3g at dt/2 (ratio %.2f)\n", e1, e2, e1 / e2);
   EXPECT_LT(e1, 2e-3);  // stated tolerance at the project's dt (contact time / 50)
   EXPECT_GT(e1 / e2, 3.0);  // dt^2: ratio 4
   EXPECT_LT(e1 / e2, 5.5);
