@@ -1,5 +1,6 @@
 #include "granular/fit_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -40,6 +41,24 @@ std::string json_matrix(const Matrix4& m) {
   return s + "]";
 }
 
+// Record minus surrogate optimum, tau reduced as an axis angle.
+Parameters optima_difference(const FitResult& r) {
+  const Parameters p = parameters_of(r.material), s = parameters_of(r.surrogate_optimum);
+  Parameters d{};
+  for (int a = 0; a < 4; ++a) d[a] = a == 3 ? reduce_axis_angle_deg(p[a] - s[a]) : p[a] - s[a];
+  return d;
+}
+
+// The largest |difference| / standard error over the identifiable parameters.
+double optima_distance_in_sigma(const FitResult& r) {
+  const Parameters d = optima_difference(r);
+  double worst = 0;
+  for (int a = 0; a < 4; ++a)
+    if (std::isfinite(r.uncertainty.error[a]) && r.uncertainty.error[a] > 0)
+      worst = std::max(worst, std::abs(d[a]) / r.uncertainty.error[a]);
+  return worst;
+}
+
 }  // namespace
 
 void write_json(std::ostream& out, const FitRun& run, int indent) {
@@ -76,17 +95,13 @@ void write_json(std::ostream& out, const FitRun& run, int indent) {
   kv.emplace_back("correlations", json_matrix(r.uncertainty.correlation));
   kv.emplace_back("covariance", json_matrix(r.uncertainty.covariance));
   if (r.has_surrogate) {
-    const Parameters s = parameters_of(r.surrogate_optimum);
+    const Parameters diff = optima_difference(r);
     std::string d = "{\"surrogate\": " + json_string(r.surrogate_model) + ", \"record\": " + json_string(r.model) +
                     ", \"surrogate_optimum\": " + json_material(r.surrogate_optimum);
-    double worst = 0;
-    for (int a = 0; a < 4; ++a) {
-      const double diff = a == 3 ? reduce_axis_angle_deg(p[a] - s[a]) : p[a] - s[a];
-      d += ", " + json_string(std::string(parameter_names[a])) + ": " + json_number(diff);
-      if (std::isfinite(r.uncertainty.error[a]) && r.uncertainty.error[a] > 0)
-        worst = std::max(worst, std::abs(diff) / r.uncertainty.error[a]);
-    }
-    kv.emplace_back("model_optima_distance", d + ", \"max_in_sigma\": " + json_number(worst) + "}");
+    for (int a = 0; a < 4; ++a) d += ", " + json_string(std::string(parameter_names[a])) + ": " + json_number(diff[a]);
+    kv.emplace_back("model_optima_distance", d + ", \"max_in_sigma\": " + json_number(optima_distance_in_sigma(r)) + "}");
+    kv.emplace_back("record_evaluations", std::to_string(r.record_evaluations));
+    kv.emplace_back("record_model_time_s", json_number(r.record_model_seconds));
   }
   std::string rules = "[";
   for (std::size_t i = 0; i < run.sum_rules.size(); ++i) {
@@ -141,7 +156,12 @@ void print_table(std::ostream& out, const FitRun& run) {
   }
   std::ostringstream tail;
   tail << "  chi2/dof = " << std::setprecision(4) << r.chi2_per_dof << " (" << r.n_points << " points), "
-       << r.evaluations << " model evaluations, " << std::setprecision(3) << r.seconds << " s";
+       << r.evaluations << " model evaluations";
+  if (r.has_surrogate) tail << " (" << r.record_evaluations << " " << r.model << ", the rest " << r.surrogate_model << ")";
+  tail << ", " << std::setprecision(3) << r.seconds << " s";
+  if (r.has_surrogate)
+    tail << "\n  " << r.surrogate_model << " and " << r.model << " optima differ by at most " << std::setprecision(2)
+         << optima_distance_in_sigma(r) << " sigma";
   out << tail.str() << "\n";
   if (!r.uncertainty.identifiable) out << "  note: some parameters are not identifiable from these data (infinite error)\n";
 }

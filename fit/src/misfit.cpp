@@ -47,6 +47,10 @@ ProfileMisfit::ProfileMisfit(ProfileMisfit&&) noexcept = default;
 std::string ProfileMisfit::model_name() const { return groups_.front()->model->name(); }
 
 std::vector<std::vector<double>> ProfileMisfit::evaluate(const OrthotropicMaterial& material) {
+  if (!last_responses_.empty() && material.G_over_E1 == last_material_.G_over_E1 &&
+      material.E2_over_E1 == last_material_.E2_over_E1 && material.nu21 == last_material_.nu21 &&
+      material.tau_deg == last_material_.tau_deg)
+    return last_responses_;
   ++evaluations_;
   std::vector<std::vector<double>> out(data_.size());
   for (const auto& group : groups_) {
@@ -75,6 +79,8 @@ std::vector<std::vector<double>> ProfileMisfit::evaluate(const OrthotropicMateri
       out[file] = std::move(nn);
     }
   }
+  last_material_ = material;
+  last_responses_ = out;
   return out;
 }
 

@@ -160,8 +160,11 @@ OrthotropicMaterial OrthotropicFit::global_search(ProfileMisfit& misfit,
   auto in = [&](double lo, double hi) { return lo + (hi - lo) * u(rng); };
   std::vector<std::pair<double, SearchPoint>> screened;
   for (int i = 0; i < options_.n_screen; ++i) {
-    const SearchPoint x{{in(std::log(0.02), std::log(2.0)), in(std::log(0.1), std::log(10.0)), in(-1.5, 1.5),
-                         in(-pi / 2, pi / 2)}};
+    // The first point is the box centre (G/E1 = 0.2, E2 = E1, nu21 = 0,
+    // tau = 0): a moderate material, where an adaptive FE model sets its mesh.
+    const SearchPoint x = i == 0 ? SearchPoint{{std::log(0.2), 0.0, 0.0, 0.0}}
+                                 : SearchPoint{{in(std::log(0.02), std::log(2.0)), in(std::log(0.1), std::log(10.0)),
+                                                in(-1.5, 1.5), in(-pi / 2, pi / 2)}};
     screened.emplace_back(safe_chi2(misfit, material_at(x)), x);
   }
   std::sort(screened.begin(), screened.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -313,6 +316,8 @@ FitResult OrthotropicFit::fit(ProfileMisfit& record, ProfileMisfit& surrogate) c
   r.model_seconds = record.model_seconds() + surrogate.model_seconds();
   r.start_optima = std::move(ends);
   r.has_surrogate = true;
+  r.record_evaluations = record.evaluations();
+  r.record_model_seconds = record.model_seconds();
   r.surrogate_model = surrogate.model_name();
   r.surrogate_optimum = cheap;
   return r;

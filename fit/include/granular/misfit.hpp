@@ -31,7 +31,7 @@ public:
   const ProfileSet& data() const { return data_; }
   std::size_t n_residuals() const { return data_.n_points(); }
   std::string model_name() const;
-  std::size_t evaluations() const { return evaluations_; }
+  std::size_t evaluations() const { return evaluations_; }  // forward solves (repeats are cached)
   double model_seconds() const { return model_seconds_; }  // time inside the forward model
 
   // Correlation of the residuals of one file component at grid offset m,
@@ -45,6 +45,10 @@ private:
   std::vector<std::unique_ptr<Group>> groups_;
   std::size_t evaluations_ = 0;
   double model_seconds_ = 0;
+  // The last evaluation: searches ask for their end point again (chi2,
+  // profiles, report), which an FE model would solve again.
+  OrthotropicMaterial last_material_;
+  std::vector<std::vector<double>> last_responses_;
 
   // Smoothed responses of every file for this material.
   std::vector<std::vector<double>> evaluate(const OrthotropicMaterial& material);

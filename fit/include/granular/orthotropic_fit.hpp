@@ -55,6 +55,8 @@ struct FitResult {
   std::vector<OrthotropicMaterial> start_optima;  // canonical ends of the start searches
   // Two-model fits: the surrogate's own optimum (before the record refinement).
   bool has_surrogate = false;
+  std::size_t record_evaluations = 0;  // of the model of record (FE solves)
+  double record_model_seconds = 0;
   std::string surrogate_model;
   OrthotropicMaterial surrogate_optimum;
 };
