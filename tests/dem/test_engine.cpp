@@ -138,7 +138,7 @@ double max_energy_error(double dt, double duration) {
   const long steps = long(std::lround(duration / dt));
   for (long s = 0; s < steps; ++s) {
     e.step();
-    if (s % 20 == 0) worst = std::max(worst, std::abs(total_energy(e, e.packing()) - E0));
+    if (s % 5 == 0) worst = std::max(worst, std::abs(total_energy(e, e.packing()) - E0));
   }
   return worst / E0;
 }
@@ -153,7 +153,7 @@ TEST(Conservation, UndampedFrictionlessEnergyErrorIsSmallAndScalesAsDtSquared) {
   const double dt = default_time_step(law, 4 * 0.4 * 0.4);
   const double e1 = max_energy_error(dt, 3.0), e2 = max_energy_error(dt / 2, 3.0);
   std::printf("max relative energy error: %.3g at dt, %.3g at dt/2 (ratio %.2f)\n", e1, e2, e1 / e2);
-  EXPECT_LT(e1, 2e-3);  // stated tolerance at the project's dt (contact time / 50)
+  EXPECT_LT(e1, 5e-4);  // stated tolerance at the project dt (contact time / 50); measured 1.35e-4
   EXPECT_GT(e1 / e2, 3.0);  // dt^2: ratio 4
   EXPECT_LT(e1 / e2, 5.5);
 }
