@@ -80,7 +80,9 @@ int main(int argc, char** argv) {
                   fem.evaluations(), fem.model_seconds());
       // Re-solves on the adapted mesh: the cost of one more FE evaluation.
       const double before = fem.model_seconds();
-      fem.chi2(r.material);
+      OrthotropicMaterial nearby = r.material;
+      nearby.G_over_E1 *= 1.001;  // not the cached end point
+      fem.chi2(nearby);
       std::printf("  one fem evaluation on the adapted mesh: %.3f s\n", fem.model_seconds() - before);
       if (!skip_fe_only) {
         FitOptions fe_options = options;
