@@ -362,28 +362,6 @@ RelaxResult Engine::relax(const RelaxOptions& o) {
   return out;
 }
 
-std::size_t Engine::contact_count() const {
-  std::size_t c = 0;
-  for (std::size_t i = 0; i + 1 < pairs_.start.size(); ++i)
-    for (std::int32_t k = pairs_.start[i]; k < pairs_.start[i + 1]; ++k) {
-      const std::int32_t j = pairs_.j[k];
-      const double dx = x_[j] + pairs_.shift[k] - x_[i], dy = y_[j] - y_[i], rs = r_[i] + r_[j];
-      c += dx * dx + dy * dy < rs * rs;
-    }
-  return c;
-}
-
-std::vector<int> Engine::coordination() const {
-  std::vector<int> z(x_.size(), 0);
-  for (std::size_t i = 0; i + 1 < pairs_.start.size(); ++i)
-    for (std::int32_t k = pairs_.start[i]; k < pairs_.start[i + 1]; ++k) {
-      const std::int32_t j = pairs_.j[k];
-      const double dx = x_[j] + pairs_.shift[k] - x_[i], dy = y_[j] - y_[i], rs = r_[i] + r_[j];
-      if (dx * dx + dy * dy < rs * rs) ++z[i], ++z[j];
-    }
-  return z;
-}
-
 Packing Engine::packing() const {
   Packing p = model_;
   const std::size_t n = x_.size();

@@ -90,7 +90,6 @@ public:
   // Mean displacement along t of the mobile grains since construction.
   double mean_displacement_t() const { return mean_disp_t_; }
   long rebuilds() const { return rebuilds_; }
-  std::size_t contact_count() const;
 
   // Current state, grains sorted by id, contacts with the undamped forces.
   Packing packing() const;
@@ -105,8 +104,6 @@ public:
   bool is_fixed(std::size_t i) const { return invm_[i] == 0; }
   // Internal index of a grain id (changes at renumberings).
   std::int32_t index_of(std::int64_t id) const;
-  // Number of contacts (overlaps) of each grain, by internal index.
-  std::vector<int> coordination() const;
 
 private:
   Packing model_;  // parameters and meta (grains/contacts emptied)
