@@ -91,8 +91,6 @@ void Engine::set_external_force(std::int64_t id, double fx, double fy) {
   external_.push_back({id, fx, fy});
 }
 
-void Engine::clear_external_forces() { external_.clear(); }
-
 void Engine::zero_velocities() {
   std::fill(vx_.begin(), vx_.end(), 0.0);
   std::fill(vy_.begin(), vy_.end(), 0.0);

@@ -75,7 +75,6 @@ public:
   void add_grain(const Grain& grain);
   // Constant external force on a grain (the overload), by id.
   void set_external_force(std::int64_t id, double fx, double fy);
-  void clear_external_forces();
   void zero_velocities();
 
   double time() const { return time_; }
@@ -87,9 +86,6 @@ public:
   // Max |force|, |torque| over mobile grains with the undamped law at the
   // current state (velocities ignored, history untouched).
   StaticResidual static_residual();
-  // Mean displacement along t of the mobile grains since construction.
-  double mean_displacement_t() const { return mean_disp_t_; }
-  long rebuilds() const { return rebuilds_; }
 
   // Current state, grains sorted by id, contacts with the undamped forces.
   Packing packing() const;
@@ -101,7 +97,6 @@ public:
   const std::vector<double>& vy() const { return vy_; }
   const std::vector<double>& radius() const { return r_; }
   const std::vector<std::int64_t>& ids() const { return id_; }
-  bool is_fixed(std::size_t i) const { return invm_[i] == 0; }
   // Internal index of a grain id (changes at renumberings).
   std::int32_t index_of(std::int64_t id) const;
 
