@@ -99,6 +99,22 @@ TEST(Recovery, LevenbergMarquardtSearchOfExpensiveModelsFindsTheSameOptimum) {
   EXPECT_LT(a.evaluations, 150u);  // what makes a 30 s FE-only fit possible
 }
 
+TEST(Recovery, WithoutStandardErrorsTheNoiseLevelComesFromTheScatter) {
+  // The synthetic noise is the same at every t, so uniform weights with the
+  // covariance scaled by chi2/dof must give about the errors of the weighted
+  // fit (the scatter estimates the noise from ~50 independent stretches: +-10 %).
+  const ProfileSet weighted = test::synthetic_set({0.3, 0.6, 0.3, 20}, 9);
+  std::vector<Profile> stripped = weighted.profiles();
+  for (auto& p : stripped) p.has_errors = false;
+  const ProfileSet uniform(stripped, weighted.names());
+  ASSERT_FALSE(uniform.weighted());
+  const FitResult a = fit_spectral(weighted, 1), b = fit_spectral(uniform, 1);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(b.uncertainty.error[i] / a.uncertainty.error[i], 1.0, 0.3) << parameter_names[i];
+    EXPECT_LT(std::abs(difference(parameters_of(a.material), parameters_of(b.material), i)), 0.5 * a.uncertainty.error[i]);
+  }
+}
+
 TEST(Recovery, GivenAsTheTwinTheAnswerIsCanonical) {
   // Data generated from the twin (E2 > E1) are reported with E2 <= E1.
   const OrthotropicMaterial canonical{0.3, 0.6, 0.3, 20};
