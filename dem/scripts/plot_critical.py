@@ -8,10 +8,8 @@ The PNG is written to a temporary and renamed, never left partial.
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "fem", "io", "scripts"))
+from granular_tables import plt, read_table, save  # noqa: E402
 
 
 def main(argv):
@@ -19,21 +17,10 @@ def main(argv):
         print(__doc__)
         return 0 if len(argv) > 1 and argv[1] in ("-h", "--help") else 2
     out, path = argv[1], argv[2]
-    header, alpha, frac, n = {}, [], [], []
-    with open(path, encoding="utf-8") as f:
-        for line in f:
-            line = line.strip()
-            if line.startswith("#"):
-                if ":" in line:
-                    k, v = line[1:].split(":", 1)
-                    header[k.strip()] = v.strip()
-                continue
-            if not line or line.startswith("alpha_deg"):
-                continue
-            a, r, s, fr = line.split(",")
-            alpha.append(float(a))
-            n.append(int(r))
-            frac.append(float(fr))
+    header, rows = read_table(path)
+    alpha = [float(r["alpha_deg"]) for r in rows]
+    n = [int(r["realizations"]) for r in rows]
+    frac = [float(r["fraction_static"]) for r in rows]
     err = [(f * (1 - f) / max(k, 1)) ** 0.5 for f, k in zip(frac, n)]
     fig, ax = plt.subplots(figsize=(5, 3.5))
     ax.errorbar(alpha, frac, yerr=err, marker="o", capsize=3)
@@ -46,9 +33,7 @@ def main(argv):
     ax.set_ylim(-0.05, 1.05)
     ax.set_title("%s, %s grains" % (header.get("preparation", "?"), header.get("grains", "?")))
     fig.tight_layout()
-    tmp = out + ".tmp.png"
-    fig.savefig(tmp, dpi=120)
-    os.replace(tmp, out)
+    save(fig, out, dpi=120)
     return 0
 
 

@@ -142,12 +142,12 @@ int fit_single(const std::vector<std::string>& arguments, const Settings& s, con
       scratch = std::make_unique<ScratchFolder>();
       write_fitted(scratch->path(), o.fitted, &fitted_paths);
     }
-    std::vector<std::string> args{s.plot, "--data"};
+    std::vector<std::string> args{s.plot};
     args.insert(args.end(), o.run.inputs.begin(), o.run.inputs.end());
-    args.push_back("--fit");
+    args.push_back("--model");
     args.insert(args.end(), fitted_paths.begin(), fitted_paths.end());
     args.insert(args.end(), {"--title", title_of(o.run)});
-    run_plot_script("fit/scripts/plot_fit.py", args);
+    run_plot_script("fem/io/scripts/plot_profiles.py", args);
   }
   return 0;
 }

@@ -7,23 +7,18 @@ usage: plot_scan.py OUT.png SCAN.csv [SCAN2.csv ...]
 Each table (e.g. one per preparation) is one series.  The PNG is written to a
 temporary and renamed, never left partial.
 """
-import csv
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "fem", "io", "scripts"))
+from granular_tables import plt, read_table as read_rows, save  # noqa: E402
 
 PANELS = (("G_over_E1", r"$G/E_1$"), ("E2_over_E1", r"$E_2/E_1$"), ("nu21", r"$\nu_{21}$"),
           ("tau_deg", r"$\tau$ (deg)"))
 
 
 def read_table(path):
-    with open(path, encoding="utf-8") as f:
-        rows = list(csv.DictReader(line for line in f if line.strip() and not line.startswith("#")))
-    return sorted(rows, key=lambda r: float(r["alpha_deg"]))
+    return sorted(read_rows(path)[1], key=lambda r: float(r["alpha_deg"]))
 
 
 def number(text):
@@ -52,9 +47,7 @@ def main(argv):
     for ax in axes.flat:
         ax.grid(alpha=0.3)
     axes[0][0].legend(fontsize=8)
-    tmp = out + ".tmp.png"
-    fig.savefig(tmp, dpi=130)
-    os.replace(tmp, out)
+    save(fig, out)
     return 0
 
 

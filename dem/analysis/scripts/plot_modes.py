@@ -13,29 +13,8 @@ import math
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-
-def read_table(path):
-    header, rows, columns = {}, [], None
-    with open(path, encoding="utf-8") as f:
-        for line in f:
-            line = line.strip()
-            if not line:
-                continue
-            if line.startswith("#"):
-                if ":" in line:
-                    k, v = line[1:].split(":", 1)
-                    header[k.strip()] = v.strip()
-                continue
-            if columns is None:
-                columns = line.split(",")
-                continue
-            rows.append(dict(zip(columns, line.split(","))))
-    return header, rows
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "fem", "io", "scripts"))
+from granular_tables import plt, read_table, save  # noqa: E402
 
 
 def main(argv):
@@ -82,10 +61,7 @@ def main(argv):
         twin = axes[3].twinx()
         twin.plot(a, [float(r["omega70"]) for r in sel], "s--", color="tab:red", label="omega70")
         twin.set_ylabel("omega70 / omega0", color="tab:red")
-    tmp = out + ".tmp.png"
-    fig.savefig(tmp, dpi=130)
-    plt.close(fig)
-    os.replace(tmp, out)
+    save(fig, out)
     return 0
 
 
