@@ -19,14 +19,6 @@ struct Case {
   OrthotropicMaterial material;
 };
 
-double max_difference(const BaseResponse& a, const BaseResponse& b) {
-  double d = 0;
-  for (std::size_t j = 0; j < a.t_over_h.size(); ++j)
-    d = std::max({d, std::abs(a.nn_normal[j] - b.nn_normal[j]), std::abs(a.tn_normal[j] - b.tn_normal[j]),
-                  std::abs(a.nn_tangential[j] - b.nn_tangential[j]),
-                  std::abs(a.tn_tangential[j] - b.tn_tangential[j])});
-  return d;
-}
 
 // Median over `repeats` of the wall time per base_response call, in microseconds.
 double time_profile(SpectralLayer& model, const OrthotropicMaterial& material, const std::vector<double>& t,
@@ -91,7 +83,7 @@ int main(int argc, char** argv) {
         char label[16];
         std::snprintf(label, sizeof label, modes == 0 ? "auto" : "%d", modes);
         std::printf("%-18s %-8s %6d %10.2f %12.2e %12.2e\n", c.label, label, model.modes_used(), us, sum_err,
-                    max_difference(r, reference));
+                    r.max_difference(reference));
       }
     }
     return 0;

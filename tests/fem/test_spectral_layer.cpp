@@ -38,14 +38,6 @@ double max_abs(const std::vector<double>& v) {
   return m;
 }
 
-double max_difference(const BaseResponse& a, const BaseResponse& b) {
-  double d = 0;
-  for (std::size_t j = 0; j < a.t_over_h.size(); ++j)
-    d = std::max({d, std::abs(a.nn_normal[j] - b.nn_normal[j]), std::abs(a.tn_normal[j] - b.tn_normal[j]),
-                  std::abs(a.nn_tangential[j] - b.nn_tangential[j]),
-                  std::abs(a.tn_tangential[j] - b.tn_tangential[j])});
-  return d;
-}
 }  // namespace
 
 TEST(SpectralLayer, SumRulesOnTheBase) {
@@ -104,8 +96,8 @@ TEST(SpectralLayer, ConvergesExponentiallyInTheModeCount) {
     SpectralLayer reference(LayerGeometry{L, 0.0});
     const BaseResponse exact = reference.base_response(m, t);
     SpectralLayer m10(LayerGeometry{L, 0.0}, 10), m30(LayerGeometry{L, 0.0}, 30);
-    const double e10 = max_difference(m10.base_response(m, t), exact);
-    const double e30 = max_difference(m30.base_response(m, t), exact);
+    const double e10 = m10.base_response(m, t).max_difference(exact);
+    const double e30 = m30.base_response(m, t).max_difference(exact);
     const double rate = std::log(e10 / e30) / 20.0;
     const double predicted = 2 * pi * lekhnitskii_roots(m.compliance_voigt()).mu2.imag() / L;
     EXPECT_NEAR(rate, predicted, 0.25 * predicted) << m.describe() << " errors " << e10 << " " << e30;
@@ -277,12 +269,12 @@ TEST(SpectralLayer, TwinAndContinuityAtIsotropy) {
   const std::vector<double> t = period_grid(7.0, 40);
   SpectralLayer model;
   for (const auto& m : materials)
-    EXPECT_LT(max_difference(model.base_response(m, t), model.base_response(m.twin(), t)), 1e-12) << m.describe();
+    EXPECT_LT(model.base_response(m, t).max_difference(model.base_response(m.twin(), t)), 1e-12) << m.describe();
   const OrthotropicMaterial iso = OrthotropicMaterial::isotropic(0.3);
   const BaseResponse exact = model.base_response(iso, t);
   for (const OrthotropicMaterial& near : {OrthotropicMaterial{iso.G_over_E1, 1 - 1e-9, 0.3, 0.0},
                                           OrthotropicMaterial{iso.G_over_E1 * (1 + 1e-9), 1.0, 0.3, 45.0}})
-    EXPECT_LT(max_difference(model.base_response(near, t), exact), 1e-8) << near.describe();
+    EXPECT_LT(model.base_response(near, t).max_difference(exact), 1e-8) << near.describe();
 }
 
 TEST(SpectralLayer, StableAtLargeWavenumbers) {
@@ -294,7 +286,7 @@ TEST(SpectralLayer, StableAtLargeWavenumbers) {
       const std::vector<double> t = period_grid(L, 50);
       SpectralLayer automatic(LayerGeometry{L, 0.0}), many(LayerGeometry{L, 0.0}, 3000);
       const BaseResponse a = automatic.base_response(m, t), b = many.base_response(m, t);
-      EXPECT_LT(max_difference(a, b), 1e-12) << m.describe() << " L " << L;
+      EXPECT_LT(a.max_difference(b), 1e-12) << m.describe() << " L " << L;
       EXPECT_GT(max_abs(a.nn_normal), 0.1);
     }
 }

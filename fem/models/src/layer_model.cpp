@@ -1,5 +1,6 @@
 #include "granular/layer_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -16,6 +17,23 @@ void BaseResponse::at_theta(double theta_deg, std::vector<double>& sigma_nn, std
     sigma_nn[i] = c * nn_normal[i] + s * nn_tangential[i];
     sigma_tn[i] = c * tn_normal[i] + s * tn_tangential[i];
   }
+}
+
+double BaseResponse::peak() const {
+  double p = 0;
+  for (double v : nn_normal) p = std::max(p, std::abs(v));
+  return p;
+}
+
+double BaseResponse::max_difference(const BaseResponse& other) const {
+  if (other.t_over_h.size() != t_over_h.size())
+    throw std::invalid_argument("comparing base responses at different points");
+  double d = 0;
+  for (std::size_t i = 0; i < t_over_h.size(); ++i)
+    d = std::max({d, std::abs(nn_normal[i] - other.nn_normal[i]), std::abs(tn_normal[i] - other.tn_normal[i]),
+                  std::abs(nn_tangential[i] - other.nn_tangential[i]),
+                  std::abs(tn_tangential[i] - other.tn_tangential[i])});
+  return d;
 }
 
 }  // namespace granular

@@ -30,21 +30,9 @@ std::vector<double> grid(int n, double width = 7.0) {
   return t;
 }
 
-double peak(const BaseResponse& r) {
-  double p = 0;
-  for (double v : r.nn_normal) p = std::max(p, std::abs(v));
-  return p;
-}
 
 // max over both responses and both components of |a - b|, / peak of b.
-double relative_difference(const BaseResponse& a, const BaseResponse& b) {
-  double d = 0;
-  for (std::size_t i = 0; i < a.t_over_h.size(); ++i)
-    d = std::max({d, std::abs(a.nn_normal[i] - b.nn_normal[i]), std::abs(a.tn_normal[i] - b.tn_normal[i]),
-                  std::abs(a.nn_tangential[i] - b.nn_tangential[i]),
-                  std::abs(a.tn_tangential[i] - b.tn_tangential[i])});
-  return d / peak(b);
-}
+double relative_difference(const BaseResponse& a, const BaseResponse& b) { return a.max_difference(b) / b.peak(); }
 
 std::unique_ptr<FiniteElementLayer> uniform_layer(unsigned levels, LayerGeometry g = {}) {
   auto fe = std::make_unique<FiniteElementLayer>(g);
@@ -135,7 +123,7 @@ TEST(FiniteElementLayer, MirrorSymmetry) {
   std::vector<double> nn_a, tn_a, nn_b, tn_b;
   a.at_theta(30, nn_a, tn_a);
   b.at_theta(-30, nn_b, tn_b);
-  const double scale = peak(a);
+  const double scale = a.peak();
   for (std::size_t i = 0, j = t.size() - 1; i < t.size(); ++i, --j) {
     EXPECT_NEAR(nn_a[i], nn_b[j], 1e-11 * scale) << "t = " << t[i];
     EXPECT_NEAR(tn_a[i], -tn_b[j], 1e-11 * scale) << "t = " << t[i];

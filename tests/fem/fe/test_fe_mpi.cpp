@@ -29,13 +29,7 @@ TEST(FiniteElementMpi, DistributedEqualsSerial) {
   const BaseResponse b = serial.base_response(m, t);
   EXPECT_EQ(distributed.statistics().n_dofs, serial.statistics().n_dofs);
 
-  double peak = 0, diff = 0;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    peak = std::max(peak, std::abs(b.nn_normal[i]));
-    diff = std::max({diff, std::abs(a.nn_normal[i] - b.nn_normal[i]), std::abs(a.tn_normal[i] - b.tn_normal[i]),
-                     std::abs(a.nn_tangential[i] - b.nn_tangential[i]),
-                     std::abs(a.tn_tangential[i] - b.tn_tangential[i])});
-  }
+  const double peak = b.peak(), diff = a.max_difference(b);
   if (MpiSession::rank() == 0)
     std::printf("[ figures  ] %lu dofs on %d processes: max |distributed - serial| = %.2e of the peak, %u CG iterations\n",
                 serial.statistics().n_dofs, MpiSession::size(), diff / peak, distributed.statistics().cg_iterations);
