@@ -148,7 +148,7 @@ int cmd_respond(int argc, const char* const* argv) {
   po.alpha_deg = p.alpha_deg;
   po.law = p.law;
   po.grains = int(p.meta.number_or("grains", 0));
-  Header base = profile_header(po, s, std::uint64_t(p.meta.number_or("seed", 0)), cl.invocation());
+  Header base = profile_header(po, s, std::stoull(p.meta.get_or("seed", "0")), cl.invocation());
   base.set("snapshot", inputs[0]);
   const auto files = write_profiles(out, ensemble_profiles({rec}, s, base));
   int ok = 0, bad = 0;

@@ -192,7 +192,7 @@ std::vector<Profile> fitted_profiles(ProfileMisfit& record, const FitRun& run) {
       if (d.has(key)) h.set(key, d.get(key));
     h.set("fit_of", run.inputs.at(i));
     for (int a = 0; a < 4; ++a) h.set(std::string("fit_") + parameter_names[a], p[a]);
-    h.set("seed", double(run.seed));
+    h.set("seed", run.seed);
     h.set("command", run.command);
     profiles[i].header = h;
   }

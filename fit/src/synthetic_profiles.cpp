@@ -47,14 +47,14 @@ std::vector<Profile> make_synthetic_profiles(LayerModel& model, const SyntheticP
   header.set("width_over_h", o.width_over_h);
   header.set("cg_kernel", o.cg_kernel);
   header.set("w_over_d", o.w_over_d);
-  header.set("n_realizations", double(o.n_realizations));
+  header.set("n_realizations", o.n_realizations);
   header.set("F0_over_mg", 1.0);
   header.set("true_G_over_E1", o.material.G_over_E1);
   header.set("true_E2_over_E1", o.material.E2_over_E1);
   header.set("true_nu21", o.material.nu21);
   header.set("true_tau_deg", o.material.tau_deg);
   header.set("realization_noise", o.realization_noise);
-  header.set("seed", double(o.seed));
+  header.set("seed", o.seed);
   header.set("command", command);
 
   const CoarseGrainingKernel kernel =

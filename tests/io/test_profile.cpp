@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -110,4 +111,15 @@ TEST(AtomicFile, FailedWriteLeavesTargetUntouchedAndNoTemporary) {
   for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
     EXPECT_EQ(entry.path().string().find(path + ".tmp."), std::string::npos);
   std::remove(path.c_str());
+}
+
+TEST(Header, IntegersAreWrittenExactly) {
+  // A 64-bit seed does not survive a trip through a double (53-bit mantissa):
+  // 8323082496073778123 would come back as 8323082496073778176.
+  Header h;
+  const std::uint64_t seed = 8323082496073778123ULL;
+  h.set("seed", seed);
+  h.set("grains", 3600);
+  EXPECT_EQ(h.get("seed"), "8323082496073778123");
+  EXPECT_EQ(h.get("grains"), "3600");
 }

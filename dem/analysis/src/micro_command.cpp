@@ -51,7 +51,7 @@ Header table_header(const std::string& kind, const MicroOptions& o, const std::v
   Header h;
   h.set("kind", kind);
   h.set("source", "dem");
-  h.set("n_snapshots", static_cast<double>(samples.size()));
+  h.set("n_snapshots", samples.size());
   h.set("exclude_base_over_d", o.exclude_base);
   h.set("exclude_surface_over_d", o.exclude_surface);
   h.set("profile_bin_over_d", o.profile_bin);

@@ -157,18 +157,18 @@ Result analyse(const Packing& p, const std::string& file, const std::string& dir
   h.set("preparation", r.preparation);
   h.set("alpha_deg", p.alpha_deg);
   h.set("seed", p.meta.get_or("seed", "unknown"));
-  h.set("n_dofs", double(r.dofs));
-  h.set("n_modes", double(r.modes));
+  h.set("n_dofs", r.dofs);
+  h.set("n_modes", r.modes);
   h.set("omega0", problem.omega0());
   h.set("frequency_unit", "omega0 = sqrt(kn / <m>)");
   h.set("prestress", s.prestress ? "normal" : "none");
   h.set("method", s.lowest > 0 ? "shift-invert lowest " + std::to_string(s.lowest) : "dense " + s.solver);
   if (response) {
-    h.set("c_modes", double(r.vector_modes));
+    h.set("c_modes", r.vector_modes);
     h.set("theta_deg", *s.theta_deg);
     h.set("F0_over_mg", s.F0);
-    h.set("loaded_grain_id", double(r.loaded_id));
-    h.set("n70", double(r.n70));
+    h.set("loaded_grain_id", r.loaded_id);
+    h.set("n70", r.n70);
     h.set("omega70", r.omega70);
     h.set("captured_c2", r.captured);
   }

@@ -17,7 +17,7 @@ Packing triangular_lattice_packing(const LatticePackingOptions& o) {
   p.law.kn = o.kn;
   p.width = o.columns;
   p.meta.set("kind", "synthetic-lattice-packing");
-  p.meta.set("seed", static_cast<double>(o.seed));
+  p.meta.set("seed", o.seed);
   const double row_height = std::sqrt(3.0) / 2;
   auto index = [&](int i, int j) { return static_cast<std::int64_t>(j) * o.columns + ((i % o.columns) + o.columns) % o.columns; };
   for (int j = 0; j <= o.rows; ++j)

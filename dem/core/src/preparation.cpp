@@ -275,9 +275,9 @@ Preparation prepare_layer(const PrepareOptions& o) {
 
   Header& m = out.packing.meta;
   m.set("protocol", protocol_name(o.protocol));
-  m.set("seed", double(o.seed));
+  m.set("seed", o.seed);
   m.set("status", r.status == RelaxStatus::at_rest ? "static" : "flowing");
-  m.set("grains", double(o.grains));
+  m.set("grains", o.grains);
   m.set("d_min", o.sizes.d_min);
   m.set("d_max", o.sizes.d_max);
   m.set("dt", eo.dt);
@@ -290,8 +290,8 @@ Preparation prepare_layer(const PrepareOptions& o) {
   m.set("max_residual_force", r.max_force);
   m.set("max_residual_torque", r.max_torque);
   m.set("kinetic_energy_per_grain", r.kinetic_energy_per_grain);
-  m.set("deposition_steps", double(out.deposition_steps));
-  m.set("relaxation_steps", double(out.relaxation_steps));
+  m.set("deposition_steps", out.deposition_steps);
+  m.set("relaxation_steps", out.relaxation_steps);
   m.set("simulated_time", out.simulated_time);
   return out;
 }

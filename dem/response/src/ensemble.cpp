@@ -176,9 +176,9 @@ std::vector<Profile> ensemble_profiles(const std::vector<RealizationRecord>& rec
     p.header.set("theta_deg", theta);
     p.header.set("h_over_d", grid.h);
     p.header.set("width_over_h", width / grid.h);
-    p.header.set("n_realizations", double(per_realization.size()));
-    p.header.set("n_responses", double(used));
-    p.header.set("discarded_responses", double(discarded));
+    p.header.set("n_realizations", per_realization.size());
+    p.header.set("n_responses", used);
+    p.header.set("discarded_responses", discarded);
     p.header.set("error_samples", per_realization.size() > 1 ? "realizations" : "positions");
     out.push_back(std::move(p));
   }
@@ -199,17 +199,17 @@ Header profile_header(const PrepareOptions& o, const ResponseSetup& s, std::uint
   h.set("w_over_d", s.w_over_d);
   h.set("n_realizations", 0.0);
   h.set("F0_over_mg", s.response.F0);
-  h.set("seed", double(seed));
+  h.set("seed", seed);
   h.set("command", command);
   h.set("method", method_name(s.response.method));
-  h.set("positions_per_packing", double(s.positions));
+  h.set("positions_per_packing", s.positions);
   h.set("load_rule", "top grain within " + format_double(s.load_rule.window) + " d of the target, top within " +
                          format_double(s.load_rule.surface_depth) + " d of the surface, >= " +
                          std::to_string(s.load_rule.min_contacts) + " contacts");
   h.set("kn", o.law.kn);
   h.set("kt_over_kn", o.law.kt_over_kn);
   h.set("restitution", o.law.restitution);
-  h.set("grains", double(o.grains));
+  h.set("grains", o.grains);
   h.set("response_rest_force", s.response.relax.rest.force);
   return h;
 }
@@ -298,7 +298,7 @@ EnsembleSummary run_ensemble(const EnsembleOptions& o) {
           std::snprintf(name, sizeof name, "/snapshots/r%06d.snap", r);
           Packing snap = prep.packing;
           snap.meta.set("command", o.command);
-          snap.meta.set("realization", double(r));
+          snap.meta.set("realization", r);
           write_snapshot(o.out_dir + name, snap);
         }
         write_record(path, rec);
@@ -334,7 +334,7 @@ EnsembleSummary run_ensemble(const EnsembleOptions& o) {
   }
   if (mpi_rank() == 0 && summary.at_rest > 0) {
     Header base = profile_header(o.prepare, o.setup, o.prepare.seed, o.command);
-    base.set("flowing_realizations", double(o.realizations - summary.at_rest));
+    base.set("flowing_realizations", o.realizations - summary.at_rest);
     summary.profile_files = write_profiles(o.out_dir, ensemble_profiles(records, o.setup, base));
   }
   mpi_barrier();

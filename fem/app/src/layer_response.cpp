@@ -125,17 +125,17 @@ int run(int argc, char** argv, std::unique_ptr<MpiSession>& mpi) {
     response = fem.base_response(a.material, t);
     const auto& s = fem.statistics();
     h.set("boundary_sides", a.free_sides ? "free" : "periodic");
-    h.set("fe_degree", double(a.degree));
-    h.set("fe_dofs", double(s.n_dofs));
-    h.set("fe_cells", double(s.n_cells));
-    h.set("fe_adaptive_cycles", double(s.cycles));
+    h.set("fe_degree", a.degree);
+    h.set("fe_dofs", s.n_dofs);
+    h.set("fe_cells", s.n_cells);
+    h.set("fe_adaptive_cycles", s.cycles);
     h.set("fe_profile_tolerance", a.tolerance);
     h.set("fe_solver", s.solver);
     if (!a.vtu.empty()) fem.write_vtu(a.vtu, a.theta_deg);
   } else if (a.model == "spectral") {
     SpectralLayer spectral(a.geometry);
     response = spectral.base_response(a.material, t);
-    h.set("spectral_modes", double(spectral.modes_used()));
+    h.set("spectral_modes", spectral.modes_used());
   } else {
     HalfSpaceModel halfspace(a.depth);
     response = halfspace.base_response(a.material, t);

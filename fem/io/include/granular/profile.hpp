@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -14,6 +15,11 @@ class Header {
 public:
   void set(const std::string& key, const std::string& value);
   void set(const std::string& key, double value);  // written with %.17g trimmed
+  // Integers (seeds, counts) are written exactly, never through a double.
+  template <class Integer, std::enable_if_t<std::is_integral_v<Integer>, int> = 0>
+  void set(const std::string& key, Integer value) {
+    set(key, std::to_string(value));
+  }
   bool has(const std::string& key) const;
   // Throws std::runtime_error naming the key when it is missing.
   const std::string& get(const std::string& key) const;
