@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 
 using namespace granular;
 
@@ -30,6 +31,9 @@ struct Case {
   OrthotropicMaterial truth;
   unsigned long noise_seed;
 };
+
+// Names the case in test listings (gtest would print its bytes).
+void PrintTo(const Case& c, std::ostream* out) { *out << c.name << " (" << c.truth.describe() << ")"; }
 
 class Recovery : public ::testing::TestWithParam<Case> {};
 
