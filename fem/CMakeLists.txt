@@ -3,6 +3,8 @@
 add_library(granular_io
   io/src/profile.cpp
   io/src/kernel.cpp
+  io/src/field_kernel.cpp
+  io/src/grid_vtu.cpp
   io/src/atomic_file.cpp
   io/src/command_line.cpp
   io/src/plot.cpp)

@@ -24,3 +24,7 @@ target_link_libraries(make-synthetic-profiles PRIVATE fit_core)
 
 add_executable(bench_fit bench/bench_fit.cpp)
 target_link_libraries(bench_fit PRIVATE fit_core)
+
+if(TARGET fem_fe)
+  add_subdirectory(crosscheck)
+endif()

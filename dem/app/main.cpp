@@ -1,5 +1,5 @@
 // dem-layer: the DEM of an inclined frictional granular layer.
-//   prepare | respond | ensemble | critical | vtu | micro | modes   (each with --help)
+//   prepare | respond | ensemble | critical | vtu | micro | modes | fields   (each with --help)
 #include "dem_app/commands.hpp"
 #include "dem_response/parallel.hpp"
 #include "granular_io/command_line.hpp"
@@ -23,7 +23,8 @@ const char* const usage_text =
     "  critical   alpha_c scan: fraction of static layers per alpha\n"
     "  vtu        snapshot -> VTU for ParaView\n"
     "  micro      microstructure statistics of snapshots\n"
-    "  modes      vibration modes of a snapshot\n";
+    "  modes      vibration modes of a snapshot\n"
+    "  fields     coarse-grained displacement and stress fields under the overload, lowest modes\n";
 
 }  // namespace
 
@@ -32,7 +33,7 @@ int main(int argc, char** argv) {
   const std::map<std::string, int (*)(int, const char* const*)> commands{
       {"prepare", run_prepare_command},   {"respond", run_respond_command}, {"ensemble", run_ensemble_command},
       {"critical", run_critical_command}, {"vtu", run_vtu_command},         {"micro", run_micro_command},
-      {"modes", run_modes_command}};
+      {"modes", run_modes_command},       {"fields", run_fields_command}};
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::cout << usage_text;
     return argc < 2 ? 2 : 0;

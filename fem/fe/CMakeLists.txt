@@ -1,6 +1,6 @@
 # fem_fe: the deal.II finite-element layer.  deal.II headers stay in src/*.cc;
 # include/fem_fe/fe_layer.hpp is plain C++ (pimpl).
-add_library(fem_fe src/fe_layer.cc src/base_trace.cpp)
+add_library(fem_fe src/fe_layer.cc src/fe_fields.cc src/fe_modes.cc src/base_trace.cpp)
 target_include_directories(fem_fe PUBLIC include)
 deal_ii_setup_target(fem_fe)
 # deal_ii_setup_target uses the plain target_link_libraries signature.

@@ -27,3 +27,7 @@ add_test(NAME fit_cli_mixed_alpha COMMAND orthofit ${fit_data}/GG_scan/alpha00 $
 set_tests_properties(fit_cli_mixed_alpha PROPERTIES PASS_REGULAR_EXPRESSION "orthofit: error: .*alpha_deg = 5 differs")
 add_test(NAME fit_cli_bad_model COMMAND orthofit ${fit_data}/GG_alpha10 --model magic)
 set_tests_properties(fit_cli_bad_model PROPERTIES PASS_REGULAR_EXPRESSION "orthofit: error: --model must be")
+
+if(TARGET crosscheck_core)
+  include(crosscheck.cmake)
+endif()

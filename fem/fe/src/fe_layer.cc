@@ -5,6 +5,7 @@
 #include "fem_fe/fe_layer.hpp"
 
 #include "base_trace.hpp"
+#include "fe_view.hpp"
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -681,6 +682,13 @@ void FiniteElementLayer::write_vtu(const std::string& path, double theta_deg) co
     if (im.root() && std::rename(tmp.c_str(), path.c_str()) != 0)
       throw std::runtime_error("cannot write " + path);
   }
+}
+
+FiniteElementLayer::SolutionView FiniteElementLayer::view() const {
+  const auto& im = *impl_;
+  if (!im.solved) throw std::logic_error("fem: no solution yet (call base_response first)");
+  return {*im.dof, *im.fe, im.mapping, {{&im.solution[0], &im.solution[1]}}, im.D,
+          Utilities::MPI::n_mpi_processes(im.comm) == 1};
 }
 
 const FiniteElementStatistics& FiniteElementLayer::statistics() const { return impl_->stats; }

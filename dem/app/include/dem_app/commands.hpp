@@ -9,6 +9,7 @@
 //   vtu       snapshot -> VTU for ParaView
 //   micro     microstructure statistics of snapshots (CSV + PNG)
 //   modes     vibration modes of snapshots, D, Q, response decomposition
+//   fields    coarse-grained displacement and stress fields inside the layer, lowest modes
 #pragma once
 
 namespace granular::dem {
@@ -20,5 +21,6 @@ int run_critical_command(int argc, const char* const* argv);
 int run_vtu_command(int argc, const char* const* argv);
 int run_micro_command(int argc, const char* const* argv);
 int run_modes_command(int argc, const char* const* argv);
+int run_fields_command(int argc, const char* const* argv);
 
 }  // namespace granular::dem

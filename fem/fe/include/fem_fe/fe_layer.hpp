@@ -59,6 +59,15 @@ private:
   bool owner_ = false;
 };
 
+// The solution at one quadrature point of the mesh with its integration
+// weight: sum_q weight_q f(q) integrates f over the layer.  Units: t, n in h,
+// displacement in F0/E1, stress in F0/h (granular sign, see PlaneStress).
+struct FieldSample {
+  double t = 0, n = 0, weight = 0;
+  double u_t = 0, u_n = 0;
+  PlaneStress stress;
+};
+
 class FiniteElementLayer : public LayerModel {
 public:
   // Throws std::invalid_argument for a bad geometry or options.
@@ -86,6 +95,10 @@ public:
   PlaneStress stress(double theta_deg, double t_over_h, double n_over_h) const;
   // Displacement and stress of the last solve at theta, VTU for ParaView.
   void write_vtu(const std::string& path, double theta_deg) const;
+  // Displacement and stress of the last solve at theta at the points of a
+  // Gauss rule of `points` per direction in every cell: integrals of the
+  // fields against a kernel (crosscheck's coarse graining).  Serial only.
+  std::vector<FieldSample> field_samples(double theta_deg, unsigned points) const;
 
   const FiniteElementStatistics& statistics() const;
   const FiniteElementOptions& options() const;
@@ -94,6 +107,8 @@ public:
 private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  struct SolutionView;  // read-only deal.II view of the last solve (src/fe_view.hpp)
+  SolutionView view() const;
 };
 
 }  // namespace granular

@@ -1,0 +1,28 @@
+// Tables of fields on a grid (dem-layer fields: fields_theta+XXX.csv,
+// modes.csv, mode_fields.csv): "# key: value" header lines, one row of column
+// names, rows of numbers (nan allowed), as written by the DEM's Table.
+#pragma once
+
+#include "granular_io/profile.hpp"  // Header
+
+#include <string>
+#include <vector>
+
+namespace granular::crosscheck {
+
+struct FieldTable {
+  std::string path;
+  Header header;
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+  std::size_t rows() const { return columns.empty() ? 0 : columns[0].size(); }
+  // Throws std::runtime_error naming the file and the column when it is missing.
+  const std::vector<double>& column(const std::string& name) const;
+  bool has(const std::string& name) const;
+};
+
+// Throws std::runtime_error "FILE:LINE: problem" (missing file, no columns,
+// ragged row, not a number).
+FieldTable read_field_table(const std::string& path);
+
+}  // namespace granular::crosscheck
