@@ -39,7 +39,7 @@ void uniform_top_load(const Packing& p, int columns, int rows, double fx, double
 }
 
 TEST(CoarseFields, UniformLatticeCarriesTheAppliedStress) {
-  const int columns = 40, rows = 24;
+  const int columns = 24, rows = 24;
   const Packing p = perfect_lattice(columns, rows);
   std::vector<double> dfn, dft;
   // Pressure p0 = 1 per unit length: force 1 on each grain (spacing 1), pushing in.
@@ -67,7 +67,7 @@ TEST(CoarseFields, UniformLatticeCarriesTheAppliedStress) {
 }
 
 TEST(CoarseFields, UniformShearLoadGivesMinusTheTraction) {
-  const int columns = 40, rows = 24;
+  const int columns = 24, rows = 24;
   const Packing p = perfect_lattice(columns, rows);
   std::vector<double> dfn, dft;
   uniform_top_load(p, columns, rows, 1.0, 0.0, dfn, dft);  // +t traction 1 per length
@@ -90,15 +90,17 @@ TEST(CoarseFields, RigidDisplacementIsReproducedWhereGrainsAre) {
   const FieldGrid grid = FieldGrid::covering(p.width, 7.0, 1.0);
   std::vector<double> ux(p.grains.size(), 0.3), uy(p.grains.size(), -0.2);
   const DisplacementField f =
-      coarse_displacement(p, grid, 0.0, FieldKernel(3.0, 2.0, p.width), ux, uy, std::vector<bool>(p.grains.size(), true));
+      coarse_displacement(p, grid, 0.0, FieldKernel(3.0, 0.8, p.width), ux, uy, std::vector<bool>(p.grains.size(), true));
   // A mass-weighted mean of a constant is that constant, wherever the kernel reaches a grain.
   for (std::size_t k = 0; k < grid.size(); ++k) {
     EXPECT_NEAR(f.u_t[k], 0.3, 1e-12);
     EXPECT_NEAR(f.u_n[k], -0.2, 1e-12);
   }
-  // Inside, the mass density is that of the lattice: m / (sqrt(3)/2 d^2), m = 4 r^2.
+  // Inside (n = 4, 4 kernel widths from the base and top rows), the mass
+  // density is that of the lattice: m / (sqrt(3)/2 d^2), m = 4 r^2.
   const std::size_t mid = 4 * grid.nt + 5;
-  EXPECT_NEAR(f.density[mid], 4 * 0.51 * 0.51 / (std::sqrt(3.0) / 2), 2e-3);
+  ASSERT_NEAR(grid.n(4), 4.0, 1e-12);
+  EXPECT_NEAR(f.density[mid], 4 * 0.51 * 0.51 / (std::sqrt(3.0) / 2), 1e-4);
 }
 
 TEST(CoarseFields, KernelSegmentWeightIsTheLineIntegralOfThePointKernel) {

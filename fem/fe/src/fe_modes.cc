@@ -124,7 +124,7 @@ struct LayerModes::Impl {
       for (unsigned q = 0; q < rule.size(); ++q) {
         for (unsigned i = 0; i < n; ++i) {
           const SymmetricTensor<2, 2> e = fv[u].symmetric_gradient(i, q);
-          strain[i] = {e[0][0], e[1][1], 2 * e[0][1]};
+          strain[i] = {{e[0][0], e[1][1], 2 * e[0][1]}};
         }
         for (unsigned i = 0; i < n; ++i)
           for (unsigned j = 0; j < n; ++j) {

@@ -79,7 +79,8 @@ int crosscheck_main(int argc, const char* const* argv) {
   cl.option("n-min", "displacements: lowest n/h compared", s.n_min);
   cl.option("n-max", "displacements: highest n/h compared", s.n_max);
   cl.option("cuts", "depth cuts n/h of the stress comparison", s.cuts);
-  cl.option("modes", "lowest modes compared (at most those in FIELDS_DIR/modes.csv; 0: none)", s.modes);
+  cl.option("modes", "lowest modes compared (at most those in FIELDS_DIR/modes.csv; 0: none); the FE solves twice as many",
+            s.modes);
   cl.option("mode-refinements", "uniform refinements of the FE mode mesh (4 Q2 cells per h before)", s.refinements);
   cl.option("points", "Gauss points per direction per FE cell for the smoothing", s.points);
   cl.flag("no-plot", "do not draw crosscheck.png", s.no_plot);
@@ -228,13 +229,16 @@ int crosscheck_main(int argc, const char* const* argv) {
     mo.refinements = unsigned(s.refinements);
     LayerModes layer_modes(LayerGeometry{width, 0.0}, mo);
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<double> omega_hat = layer_modes.solve(material, unsigned(s.modes));
+    // Twice as many FE modes as compared: a DEM mode's shape may sit in a
+    // continuum mode of another rank (the orders differ where modes are close).
+    const int fe_count = 2 * s.modes;
+    const std::vector<double> omega_hat = layer_modes.solve(material, unsigned(fe_count));
     fe_mode_seconds = seconds_since(t0);
     fe_mode_dofs = layer_modes.statistics().n_dofs;
     // Shapes: both on the DEM grid, compared inside the layer where the DEM has grains.
     GridPoints mgrid{dem_mode_fields.column("t_over_h"), dem_mode_fields.column("n_over_h"), grid.nt};
     std::vector<std::vector<double>> fe_t, fe_n;
-    for (int k = 0; k < s.modes; ++k) {
+    for (int k = 0; k < fe_count; ++k) {
       const SmoothedFields m = smooth_samples(layer_modes.shape_samples(unsigned(k), unsigned(s.points)), mgrid, kernel);
       fe_t.push_back(m.u_t);
       fe_n.push_back(m.u_n);
@@ -250,7 +254,7 @@ int crosscheck_main(int argc, const char* const* argv) {
       for (std::size_t p = 0; p < ok.size(); ++p) ok[p] = ok[p] && std::isfinite(a_t[p]);
       int best = 0;
       double best_overlap = -1;
-      for (int j = 0; j < s.modes; ++j) {
+      for (int j = 0; j < fe_count; ++j) {
         const double o = mode_overlap(a_t, a_n, fe_t[std::size_t(j)], fe_n[std::size_t(j)], ok);
         if (o > best_overlap) best_overlap = o, best = j;
       }
@@ -261,6 +265,7 @@ int crosscheck_main(int argc, const char* const* argv) {
     }
     out_header.set("fe_mode_dofs", fe_mode_dofs);
     out_header.set("fe_mode_seconds", fe_mode_seconds);
+    out_header.set("fe_modes", 2 * s.modes);
     out_header.set("omega_unit", "omega0 = sqrt(kn / <m>)");
     out_header.set("continuum_density", rho);
   }
@@ -300,7 +305,7 @@ int crosscheck_main(int argc, const char* const* argv) {
     std::printf("  theta %+5.1f  E1/kn alone %.4f  cut n/h %.2f: stress L2 %.3f (tt %.3f, nn %.3f, tn %.3f)\n", r.theta,
                 r.e1, r.cut, r.l2, r.l2_tt, r.l2_nn, r.l2_tn);
   if (with_modes) {
-    std::printf("  modes: FE %lu dofs, %d modes in %.2f s\n", fe_mode_dofs, s.modes, fe_mode_seconds);
+    std::printf("  modes: FE %lu dofs, %d modes in %.2f s\n", fe_mode_dofs, 2 * s.modes, fe_mode_seconds);
     for (const auto& r : mode_rows)
       std::printf("  mode %s: DEM %s FE %s ratio %s, best FE mode %s overlap %s, captured %s\n", r[0].c_str(),
                   r[1].c_str(), r[2].c_str(), r[3].c_str(), r[4].c_str(), r[5].c_str(), r[6].c_str());

@@ -25,7 +25,7 @@ const std::vector<double>& FieldTable::column(const std::string& name) const {
   return columns[std::size_t(it - names.begin())];
 }
 
-FieldTable read_field_table(const std::string& path) {
+FieldTable read_field_table(const std::string& path, const std::vector<std::string>& text_columns) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open");
   FieldTable t;
@@ -55,7 +55,8 @@ FieldTable read_field_table(const std::string& path) {
                                " columns");
     for (std::size_t k = 0; k < cells.size(); ++k) {
       double v = NAN;
-      if (cells[k] != "nan") {
+      const bool text = std::find(text_columns.begin(), text_columns.end(), t.names[k]) != text_columns.end();
+      if (!text && cells[k] != "nan") {
         std::size_t used = 0;
         try {
           v = std::stod(cells[k], &used);

@@ -81,7 +81,7 @@ OrthotropicMaterial read_fitted_material(const std::string& path, double alpha_d
       if (std::abs(o.at("alpha_deg") - alpha_deg) < 1e-9) return from_object(o, path);
     throw std::runtime_error(path + ": no fit at alpha_deg " + format_double(alpha_deg));
   }
-  const FieldTable t = read_field_table(path);
+  const FieldTable t = read_field_table(path, {"preparation", "model"});
   const auto& alpha = t.column("alpha_deg");
   for (std::size_t r = 0; r < t.rows(); ++r)
     if (std::abs(alpha[r] - alpha_deg) < 1e-9) {

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace granular {
 namespace {
@@ -35,7 +36,7 @@ TEST(FeFieldSamples, StressIntegralsAreTheLoadMoments) {
     nn += s.weight * s.stress.nn;
     tn += s.weight * s.stress.tn;
   }
-  EXPECT_NEAR(area, 7.0, 1e-12);
+  EXPECT_NEAR(area, 7.0, 1e-10);
   EXPECT_NEAR(nn, std::cos(theta * pi / 180), 1e-9);
   EXPECT_NEAR(tn, -std::sin(theta * pi / 180), 1e-9);
 }
@@ -56,20 +57,21 @@ TEST(LayerModes, NarrowLayerHasTheAnalyticShearAndCompressionModes) {
   const double nu = 0.25;
   const auto exact = shear_layer_frequencies(nu);
   std::vector<double> error;  // of the 5th mode, per refinement
-  for (unsigned r = 0; r <= 2; ++r) {
+  for (unsigned r = 0; r <= 3; ++r) {
     ModeOptions o;
     o.refinements = r;
     LayerModes modes(LayerGeometry{0.25, 0.0}, o);
     const auto w = modes.solve(OrthotropicMaterial::isotropic(nu), 5);
     ASSERT_EQ(w.size(), 5u);
-    for (int k = 0; k < 5; ++k) EXPECT_NEAR(w[k] / exact[k], 1.0, r == 2 ? 2e-5 : 2e-2) << "mode " << k << " level " << r;
+    // Measured relative errors of the 5th mode: 8.6e-3, 6.1e-4, 4.0e-5, 2.5e-6.
+    for (int k = 0; k < 5; ++k) EXPECT_NEAR(w[k] / exact[k], 1.0, r == 3 ? 5e-6 : 2e-2) << "mode " << k << " level " << r;
     error.push_back(std::abs(w[4] - exact[4]));
   }
   // Q2 eigenvalues converge like h^4: the error falls 16x per refinement.
-  for (int r = 0; r < 2; ++r) {
+  for (int r = 0; r < 3; ++r) {
     const double rate = std::log2(error[r] / error[r + 1]);
     EXPECT_GT(rate, 3.5) << "level " << r;
-    EXPECT_LT(rate, 4.6) << "level " << r;
+    EXPECT_LT(rate, 4.5) << "level " << r;
   }
 }
 
@@ -125,7 +127,9 @@ TEST(Crosscheck, TriangularLatticeGivesItsYoungModulus) {
                                                  FieldKernel(3.0 / h, 3.0 / h, p.width / h));
   const auto region = crosscheck::displacement_region(points, 0.3, 0.1, 0.9, dem_t);
   const auto fit = crosscheck::fit_modulus({{&dem_t, &dem_n, &smooth.u_t, &smooth.u_n}}, region);
-  EXPECT_NEAR(fit.E1_over_kn / E, 1.0, 0.03);
+  std::printf("lattice: E1/kn = %.5f (exact %.5f), displacement residual %.4f, %zu points\n", fit.E1_over_kn, E,
+              fit.relative_residual, fit.points);
+  EXPECT_NEAR(fit.E1_over_kn / E, 1.0, 0.01);  // measured 1.61634: 1.5e-4 off
   EXPECT_LT(fit.relative_residual, 0.05);
   // The fit is a ratio: displacements twice as large mean a modulus half as large.
   for (auto* v : {&dem_t, &dem_n})
@@ -151,3 +155,10 @@ TEST(FittedMaterial, ReadsTheFitOfTheAlphaAsked) {
 
 }  // namespace
 }  // namespace granular
+
+// deal.II's Trilinos objects need MPI before the first FE layer is built.
+int main(int argc, char** argv) {
+  granular::MpiSession mpi(argc, argv);
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

@@ -22,7 +22,8 @@ struct FieldTable {
 };
 
 // Throws std::runtime_error "FILE:LINE: problem" (missing file, no columns,
-// ragged row, not a number).
-FieldTable read_field_table(const std::string& path);
+// ragged row, not a number).  Columns named in text_columns hold words (e.g.
+// orthofit's preparation and model): they are checked for shape only and read as NaN.
+FieldTable read_field_table(const std::string& path, const std::vector<std::string>& text_columns = {});
 
 }  // namespace granular::crosscheck
