@@ -110,3 +110,29 @@ TEST_F(AnalysisCommands, BadInputFailsWithoutOutput) {
 
 }  // namespace
 }  // namespace granular::dem
+
+namespace granular::dem {
+namespace {
+
+TEST_F(AnalysisCommands, FieldsWritesItsTablesAndRefusesBadInput) {
+  const std::string out = dir_ + "/fields";
+  ASSERT_EQ(run(run_fields_command, {"fields", snapshot(), "--theta", "0,30", "--w", "2", "--w-n", "2", "--modes", "3",
+                                     "--out", out}),
+            0);
+  for (const char* f : {"fields_theta+000.csv", "fields_theta+000.vtu", "fields_theta+030.csv", "modes.csv",
+                        "mode_fields.csv", "modes.vtu"})
+    EXPECT_TRUE(file_exists(out + "/" + f)) << f;
+  const std::string table = read(out + "/fields_theta+030.csv");
+  EXPECT_EQ(table.rfind("# kind: coarse-grained-fields", 0), 0u);
+  EXPECT_NE(table.find("# command: dem-layer fields"), std::string::npos);
+  EXPECT_NE(table.find("t_over_h,n_over_h,u_t,u_n,sigma_tt,sigma_nn,sigma_tn,density"), std::string::npos);
+  // Bad input: non-zero exit, no output folder.
+  const std::string bad = dir_ + "/bad";
+  EXPECT_EQ(run(run_fields_command, {"fields", snapshot(), "--theta", "90", "--out", bad}), 2);
+  EXPECT_NE(run(run_fields_command, {"fields", snapshot(), "--w", "6", "--out", bad}), 0);  // wider than width / 4
+  EXPECT_NE(run(run_fields_command, {"fields", dir_ + "/missing.snap", "--out", bad}), 0);
+  EXPECT_FALSE(file_exists(bad));
+}
+
+}  // namespace
+}  // namespace granular::dem

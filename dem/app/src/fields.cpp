@@ -39,6 +39,7 @@ struct FieldsSettings {
 Header fields_header(const Packing& p, const std::string& snapshot, const FieldsSettings& s, double h,
                      const FieldGrid& grid, const std::string& command) {
   Header hd;
+  hd.set("kind", "coarse-grained-fields");
   hd.set("source", "dem");
   hd.set("snapshot", snapshot);
   hd.set("preparation", p.meta.get_or("protocol", "unknown"));

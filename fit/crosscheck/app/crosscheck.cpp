@@ -59,6 +59,7 @@ struct Settings {
   double exclude_radius = 0.3, n_min = 0.1, n_max = 0.9;
   std::vector<double> cuts{0.25, 0.5, 0.75};
   int modes = 10, refinements = 1, points = 5;
+  double window = 0.15;
   bool no_plot = false;
 };
 
@@ -82,6 +83,7 @@ int crosscheck_main(int argc, const char* const* argv) {
   cl.option("modes", "lowest modes compared (at most those in FIELDS_DIR/modes.csv; 0: none); the FE solves twice as many",
             s.modes);
   cl.option("mode-refinements", "uniform refinements of the FE mode mesh (4 Q2 cells per h before)", s.refinements);
+  cl.option("mode-window", "shapes: FE modes within this relative frequency of a DEM mode form its span", s.window);
   cl.option("points", "Gauss points per direction per FE cell for the smoothing", s.points);
   cl.flag("no-plot", "do not draw crosscheck.png", s.no_plot);
   if (!cl.parse(argc, argv)) return 0;
@@ -94,6 +96,7 @@ int crosscheck_main(int argc, const char* const* argv) {
     if (!(c > 0 && c < 1)) throw UsageError("--cuts must lie in (0, 1)");
   if (s.modes < 0) throw UsageError("--modes must be >= 0");
   if (s.refinements < 0 || s.refinements > 5) throw UsageError("--mode-refinements must be in 0..5");
+  if (!(s.window > 0)) throw UsageError("--mode-window must be > 0");
   if (s.points < 1 || s.points > 10) throw UsageError("--points must be in 1..10");
 
   // Inputs, all validated before any output.
@@ -259,13 +262,24 @@ int crosscheck_main(int argc, const char* const* argv) {
         if (o > best_overlap) best_overlap = o, best = j;
       }
       const double dem_omega = dem_modes.column("omega")[std::size_t(k)], fe_omega = unit * omega_hat[std::size_t(k)];
+      // Near-degenerate continuum modes mix under any perturbation: the shape
+      // test is the DEM mode's share in the span of the FE modes within
+      // s.window of its frequency.
+      std::vector<std::vector<double>> near_t, near_n;
+      for (int j = 0; j < fe_count; ++j)
+        if (std::abs(unit * omega_hat[std::size_t(j)] / dem_omega - 1) <= s.window) {
+          near_t.push_back(fe_t[std::size_t(j)]);
+          near_n.push_back(fe_n[std::size_t(j)]);
+        }
+      const double near = near_t.empty() ? 0.0 : captured_fraction(a_t, a_n, near_t, near_n, ok);
       mode_rows.push_back({std::to_string(k + 1), format_double(dem_omega), format_double(fe_omega),
                            format_double(dem_omega / fe_omega), std::to_string(best + 1), format_double(best_overlap),
-                           format_double(captured_fraction(a_t, a_n, fe_t, fe_n, ok))});
+                           std::to_string(near_t.size()), format_double(near)});
     }
     out_header.set("fe_mode_dofs", fe_mode_dofs);
     out_header.set("fe_mode_seconds", fe_mode_seconds);
     out_header.set("fe_modes", 2 * s.modes);
+    out_header.set("mode_window", s.window);
     out_header.set("omega_unit", "omega0 = sqrt(kn / <m>)");
     out_header.set("continuum_density", rho);
   }
@@ -291,7 +305,7 @@ int crosscheck_main(int argc, const char* const* argv) {
   if (with_modes)
     write_file_atomically(s.out + "/modes_compare.csv", [&](std::ostream& o) {
       for (const auto& [key, v] : sh.entries()) o << "# " << key << ": " << v << '\n';
-      o << "mode,dem_omega,fe_omega,ratio,best_fe_mode,best_overlap,captured_by_fe_modes\n";
+      o << "mode,dem_omega,fe_omega,ratio,best_fe_mode,best_overlap,fe_modes_near,captured_by_near_fe_modes\n";
       for (const auto& r : mode_rows) {
         for (std::size_t c = 0; c < r.size(); ++c) o << (c ? "," : "") << r[c];
         o << '\n';
@@ -307,8 +321,9 @@ int crosscheck_main(int argc, const char* const* argv) {
   if (with_modes) {
     std::printf("  modes: FE %lu dofs, %d modes in %.2f s\n", fe_mode_dofs, 2 * s.modes, fe_mode_seconds);
     for (const auto& r : mode_rows)
-      std::printf("  mode %s: DEM %s FE %s ratio %s, best FE mode %s overlap %s, captured %s\n", r[0].c_str(),
-                  r[1].c_str(), r[2].c_str(), r[3].c_str(), r[4].c_str(), r[5].c_str(), r[6].c_str());
+      std::printf("  mode %s: DEM %.5f FE %.5f ratio %.3f, best FE mode %s overlap %.3f, %s FE modes near: captured %.3f\n",
+                  r[0].c_str(), std::stod(r[1]), std::stod(r[2]), std::stod(r[3]), r[4].c_str(), std::stod(r[5]),
+                  r[6].c_str(), std::stod(r[7]));
   }
   if (!s.no_plot) run_plot_script("fit/crosscheck/scripts/plot_crosscheck.py", {s.out + "/crosscheck.png", s.out});
   return 0;

@@ -57,7 +57,8 @@ def main(argv):
         axes[-1][1].set_ylabel(r"$\omega/\omega_0$")
         axes[-1][1].legend(fontsize=8)
         axes[-1][2].plot(k, [float(r["best_overlap"]) for r in modes], "o", label="best single FE mode")
-        axes[-1][2].plot(k, [float(r["captured_by_fe_modes"]) for r in modes], "x", label="span of the FE modes")
+        axes[-1][2].plot(k, [float(r["captured_by_near_fe_modes"]) for r in modes], "x",
+                        label="span of the FE modes near its frequency")
         axes[-1][2].set_ylim(0, 1.05)
         axes[-1][2].set_xlabel("mode")
         axes[-1][2].set_ylabel("shape overlap")
