@@ -1,21 +1,40 @@
 #include "dem_app/options.hpp"
 
 #include "dem_core/snapshot.hpp"
+#include "dem_response/parallel.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
+#include <map>
 #include <stdexcept>
+#include <unistd.h>
+#include <variant>
 
 namespace granular::dem {
 
 void PrepareArgs::declare(CommandLine& cl, bool with_alpha) {
-  cl.option("protocol", "preparation: GG (grain by grain) or RL (rain-like)", protocol);
+  std::string names;
+  for (const std::string& n : protocol_names()) names += (names.empty() ? "" : ", ") + n;
+  cl.option("protocol", "deposition protocol: " + names + " (dem/README.md)", protocol);
+  cl.option("flow-rule", "how a deposited layer is judged static or flowing: free-dynamics or fire-quench", flow_rule);
+  for (const PreparationParameter& p : preparation_parameters(o))
+    std::visit([&](auto* v) { cl.option(p.option, p.help, *v); }, p.value);
   if (with_alpha) cl.option("alpha", "tilt of the base, deg", o.alpha_deg);
   cl.option("grains", "number of mobile grains", o.grains);
+  cl.option("contact-law", "linear, linear-rolling or hertz-mindlin (dem/README.md, Contact laws)", contact_law);
   cl.option("mu", "Coulomb friction coefficient", o.law.mu);
-  cl.option("kn", "normal contact stiffness, <m> g / <d>", o.law.kn);
-  cl.option("kt-over-kn", "tangential / normal stiffness", o.law.kt_over_kn);
+  cl.option("kn", "normal contact stiffness, <m> g / <d> (hertz-mindlin: (4/3) E*, fn = kn sqrt(R_eff) delta^1.5)",
+            o.law.kn);
+  cl.option("kt-over-kn", "tangential / normal (tangent) stiffness", o.law.kt_over_kn);
   cl.option("restitution", "normal restitution (sets the normal damping)", o.law.restitution);
+  cl.option("tangential-damping", "tangential damping ratio zeta_t: gamma_t = 2 zeta_t sqrt(m_eff kt)",
+            o.law.tangential_damping);
+  cl.option("rolling-friction", "linear-rolling: mu_r, |M_r| <= mu_r R_eff fn", o.law.rolling_friction);
+  cl.option("rolling-stiffness", "linear-rolling: kr / (kn R_eff^2)", o.law.rolling_stiffness);
+  cl.option("rolling-damping", "linear-rolling: rolling damping ratio zeta_r, gamma_r = 2 zeta_r sqrt(I_eff kr)",
+            o.law.rolling_damping);
   cl.option("width-over-h", "periodic width over the expected thickness", o.width_over_h);
   cl.option("dt-fraction", "time step / contact duration of the lightest pair", o.dt_fraction);
   cl.option("rest-force", "rest criterion: max net force per grain, <m> g", o.relax.rest.force);
@@ -26,15 +45,33 @@ void PrepareArgs::declare(CommandLine& cl, bool with_alpha) {
 }
 
 PrepareOptions PrepareArgs::get() {
-  o.protocol = parse_protocol(protocol);
+  try {
+    o.protocol = parse_protocol(protocol);
+    o.flow_rule = parse_flow_rule(flow_rule);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  for (const PreparationParameter& p : preparation_parameters(o)) {
+    const double v = std::visit([](auto* x) { return double(*x); }, p.value);
+    if (!(p.may_be_zero ? v >= 0 : v > 0))
+      throw UsageError("--" + p.option + " must be " + (p.may_be_zero ? ">= 0" : "> 0"));
+  }
   o.seed = seed;
   o.relax.max_steps = long(budget);
   if (o.grains < 1) throw UsageError("--grains must be >= 1");
   if (!(std::abs(o.alpha_deg) < 90)) throw UsageError("--alpha must be in (-90, 90) deg");
-  if (!(o.law.kn > 0)) throw UsageError("--kn must be > 0");
-  if (!(o.law.kt_over_kn >= 0)) throw UsageError("--kt-over-kn must be >= 0");
-  if (!(o.law.mu >= 0)) throw UsageError("--mu must be >= 0");
-  if (!(o.law.restitution > 0 && o.law.restitution <= 1)) throw UsageError("--restitution must be in (0, 1]");
+  try {
+    o.law.kind = parse_law(contact_law);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--contact-law: ") + e.what());
+  }
+  try {
+    validate(o.law);
+  } catch (const InvalidLaw& e) {
+    std::string option = e.key;
+    std::replace(option.begin(), option.end(), '_', '-');
+    throw UsageError("--" + option + " " + e.condition);
+  }
   if (!(o.width_over_h > 0)) throw UsageError("--width-over-h must be > 0");
   if (!(o.dt_fraction > 0 && o.dt_fraction <= 0.2)) throw UsageError("--dt-fraction must be in (0, 0.2]");
   if (!(o.relax.rest.force > 0 && o.relax.rest.torque > 0 && o.relax.rest.kinetic_energy > 0))
@@ -65,6 +102,31 @@ ResponseSetup ResponseArgs::get() {
   return s;
 }
 
+std::string option_for_setting(const std::string& key) {
+  static const std::map<std::string, std::string> options{
+      {"preparation", "--protocol"},           {"alpha_deg", "--alpha"},
+      {"grains", "--grains"},                  {"mu", "--mu"},
+      {"kn", "--kn"},                          {"kt_over_kn", "--kt-over-kn"},
+      {"restitution", "--restitution"},        {"target_width_over_h", "--width-over-h"},
+      {"dt_fraction", "--dt-fraction"},        {"rest_force", "--rest-force"},
+      {"rest_torque", "--rest-torque"},        {"rest_kinetic_energy", "--rest-energy"},
+      {"relax_budget_steps", "--budget"},      {"seed", "--seed"},
+      {"thetas_deg", "--theta"},               {"method", "--method"},
+      {"positions_per_packing", "--positions"}, {"F0_over_mg", "--F0"},
+      {"response_rest_force", "--response-tolerance"}, {"response_rest_torque", "--response-tolerance"},
+      {"w_over_d", "--w"},                     {"prestress", "--prestress"}};
+  const auto it = options.find(key);
+  if (it != options.end()) return it->second;
+  if (key == "flow_rule") return "--flow-rule";
+  PrepareOptions o;
+  for (const PreparationParameter& p : preparation_parameters(o)) {
+    std::string k = p.option;
+    std::replace(k.begin(), k.end(), '-', '_');
+    if (k == key) return "--" + p.option;
+  }
+  return key;
+}
+
 Packing read_static_snapshot(const std::string& path) {
   Packing p = read_snapshot(path);
   const std::string status = p.meta.get_or("status", "static");
@@ -73,6 +135,37 @@ Packing read_static_snapshot(const std::string& path) {
   return p;
 }
 
-void log_line(const std::string& line) { std::cerr << line << std::endl; }
+void require_writable_output(const std::string& path, const std::string& option, bool is_folder) {
+  namespace fs = std::filesystem;
+  if (path.empty()) throw UsageError(option + " is required");
+  std::error_code ec;
+  const fs::path target = fs::absolute(path, ec);
+  if (fs::exists(target, ec) && fs::is_directory(target, ec) != is_folder)
+    throw UsageError(option + " '" + path + "' exists and is " + (is_folder ? "not a folder" : "a folder"));
+  fs::path folder = target.parent_path();
+  if (!is_folder && !fs::is_directory(folder, ec))
+    throw UsageError(option + " '" + path + "': folder '" + folder.string() + "' does not exist");
+  if (is_folder) {
+    folder = target;
+    while (!fs::exists(folder, ec) && folder.has_parent_path() && folder != folder.parent_path())
+      folder = folder.parent_path();
+  }
+  if (!fs::is_directory(folder, ec))
+    throw UsageError(option + " '" + path + "': '" + folder.string() + "' is not a folder");
+  if (::access(folder.c_str(), W_OK | X_OK) != 0)
+    throw UsageError(option + " '" + path + "': folder '" + folder.string() + "' is not writable");
+}
+
+void ProgressArgs::declare(CommandLine& cl) { cl.flag("quiet", "no progress lines on stderr", quiet); }
+
+ProgressOptions ProgressArgs::get() const {
+  ProgressOptions o;
+  o.quiet = quiet;
+  return o;
+}
+
+std::string ProgressArgs::label(const std::string& name) {
+  return mpi_size() > 1 ? name + " [rank " + std::to_string(mpi_rank()) + "]" : name;
+}
 
 }  // namespace granular::dem

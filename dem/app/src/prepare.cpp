@@ -3,6 +3,7 @@
 #include "dem_app/options.hpp"
 
 #include "dem_core/preparation.hpp"
+#include "dem_core/settings.hpp"
 #include "dem_core/snapshot.hpp"
 #include "dem_core/vtu.hpp"
 #include "granular_io/command_line.hpp"
@@ -17,16 +18,22 @@ namespace {
 int prepare_main(int argc, const char* const* argv) {
   CommandLine cl("dem-layer prepare", "Prepare a layer on the rough base tilted at alpha, to static equilibrium.");
   PrepareArgs pa;
+  ProgressArgs progress;
   std::string out = "layer.snap", vtu;
   pa.declare(cl, true);
+  progress.declare(cl);
   cl.option("out", "snapshot file", out);
   cl.option("vtu", "also write a VTU file for ParaView", vtu);
   if (!cl.parse(argc, argv)) return 0;
   PrepareOptions o = pa.get();
-  o.progress = log_line;
+  require_writable_output(out, "--out", false);
+  if (!vtu.empty()) require_writable_output(vtu, "--vtu", false);
+  ProgressReporter reporter("prepare", "", progress.get());
+  o.progress = [&](const std::string& status) { reporter.note(status); };
   const Preparation p = prepare_layer(o);
   Packing snap = p.packing;
   snap.meta.set("command", cl.invocation());
+  add_missing_settings(snap.meta, preparation_settings(o));
   write_snapshot(out, snap);
   if (!vtu.empty()) write_vtu(vtu, snap);
   std::cout << "status: " << (p.status == RelaxStatus::at_rest ? "static" : "flowing") << "\n"

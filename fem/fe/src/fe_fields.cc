@@ -34,9 +34,10 @@ std::vector<FieldSample> FiniteElementLayer::field_samples(double theta_deg, uns
       const Tensor<1, 2> uq = weight[0] * u[0][q] + weight[1] * u[1][q];
       const Tensor<2, 2> gq = weight[0] * g[0][q] + weight[1] * g[1][q];
       const double eps[3] = {gq[0][0], gq[1][1], gq[0][1] + gq[1][0]};
+      const Matrix3 D = v.material.at(fv.quadrature_point(q)[1]).stiffness_voigt();
       double sigma[3] = {0, 0, 0};
       for (unsigned a = 0; a < 3; ++a)
-        for (unsigned b = 0; b < 3; ++b) sigma[a] -= v.D[a][b] * eps[b];  // granular sign
+        for (unsigned b = 0; b < 3; ++b) sigma[a] -= D[a][b] * eps[b];  // granular sign
       FieldSample s;
       s.t = fv.quadrature_point(q)[0];
       s.n = fv.quadrature_point(q)[1];

@@ -19,7 +19,7 @@ struct FiniteElementLayer::SolutionView {
   const dealii::Mapping<2>& mapping;
   // Responses to the unit loads F = -n (theta = 0) and F = +t (theta = 90), ghosted.
   std::array<const dealii::TrilinosWrappers::MPI::Vector*, 2> solution;
-  Matrix3 D;  // Voigt stiffness of the material, units of E1
+  const GradedMaterial& material;  // of the last solve: moduli at the height n/h
   bool serial;
 };
 

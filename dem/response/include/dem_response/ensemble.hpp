@@ -2,7 +2,10 @@
 // positions and every theta, one record file per finished realization
 // (written atomically, so a restarted run skips what is done), then the
 // ensemble-mean profiles.  Per-realization seeds are derive_seed(seed, r):
-// the result does not depend on the number of threads or MPI ranks.
+// the result depends neither on the number of threads or MPI ranks nor on
+// --realizations, so a rerun with more realizations reuses the finished ones.
+// Each record carries the result-changing settings (ensemble_fingerprint());
+// a rerun whose settings differ is refused (SettingsConflict).
 #pragma once
 
 #include "dem_response/overload.hpp"
@@ -33,15 +36,17 @@ struct RealizationRecord {
   double h = 0, width = 0;
   double F0 = 1;  // overload, <m> g (base-force changes are in units of F0)
   int positions = 0, missing_positions = 0;
-  std::vector<BaseResponse> responses;  // ok and discarded
-  std::string config;                   // fingerprint of the options that made it
+  std::vector<BaseForceChange> responses;  // ok and discarded
+  Header settings;                      // the settings that made it (ensemble_fingerprint())
+  std::string command;
   double wall_seconds = 0;
 };
 void write_record(const std::string& path, const RealizationRecord& r);
 RealizationRecord read_record(const std::string& path);  // throws naming the file
 
 // All responses of one static packing (positions x theta).  offset: position of
-// the first load target along t.
+// the first load target along t (negative: half the spacing of the targets).
+// The record's h is layer_thickness(packing).
 RealizationRecord respond_packing(const Packing& packing, const ResponseSetup& setup, double offset);
 
 // The fem/io/FORMATS.md profiles, one per theta, from records (static ones only).
@@ -57,19 +62,32 @@ struct EnsembleOptions {
   std::string out_dir;
   bool save_snapshots = false;
   std::string command;
-  std::function<void(const std::string&)> log;
+  // After each realization this rank finishes: (done, of them resumed, this rank's total).
+  std::function<void(int, int, int)> progress;
 };
 
 struct EnsembleSummary {
-  int realizations = 0, at_rest = 0, resumed = 0, responses = 0, discarded = 0;
+  int realizations = 0, at_rest = 0, resumed = 0, responses = 0, discarded = 0;  // resumed: on this rank
   std::vector<std::string> profile_files;
 };
 // Profiles written by rank 0 into out_dir; every rank returns the summary.
+// Throws SettingsConflict (before computing anything) if out_dir holds
+// records made with other settings.
 EnsembleSummary run_ensemble(const EnsembleOptions& options);
 
-// Header keys every DEM profile carries (fem/io/FORMATS.md).
+// Header keys every DEM profile carries: the keys of fem/io/FORMATS.md, then every
+// preparation and response setting.  `preparation` as preparation_settings()
+// writes it (or as a snapshot records it); seed overrides its seed.
+Header profile_header(const Header& preparation, const ResponseSetup& setup, std::uint64_t seed,
+                      const std::string& command);
 Header profile_header(const PrepareOptions& prepare, const ResponseSetup& setup, std::uint64_t seed,
                       const std::string& command);
+// A profile header without the keys that do not change the realization
+// records (per-profile values, how profiles are computed from the records,
+// the command): what a record carries.
+Header record_settings(const Header& profile_header);
+// record_settings() of this ensemble's profile header: what a resumed run must match.
+Header ensemble_fingerprint(const PrepareOptions& prepare, const ResponseSetup& setup);
 // Writes the profiles as DIR/profile_theta+XXX.csv and a PNG of them; returns the paths.
 std::vector<std::string> write_profiles(const std::string& dir, const std::vector<Profile>& profiles);
 
