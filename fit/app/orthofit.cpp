@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 
 namespace fs = std::filesystem;
@@ -23,10 +24,16 @@ using namespace granular;
 
 namespace {
 
-// Output files may name folders that do not exist yet.
+// Output files may name folders that do not exist yet.  Outputs are written
+// only after the fit: no folder is made for rejected inputs or options.
 void make_parent_folder(const std::string& path) {
   const fs::path parent = fs::path(path).parent_path();
   if (!parent.empty()) make_directories(parent.string());
+}
+
+void write_output(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  make_parent_folder(path);
+  write_file_atomically(path, write);
 }
 
 struct Settings {
@@ -68,6 +75,8 @@ void report_inputs(const ProfileSet& data, FitRun& run) {
             << (data.preparation().empty() ? "" : ", preparation " + data.preparation()) << "\n";
   if (!data.weighted())
     std::cout << "notice: some input has no (or zero) standard errors: uniform weights, uncertainties from the scatter\n";
+  for (const auto& notice : data.notices()) std::cout << "notice: " << notice << "\n";
+  run.notices = data.notices();
   run.sum_rules = data.check_sum_rules();
   print_sum_rules(std::cout, run.sum_rules);
   for (const auto& c : run.sum_rules)
@@ -99,8 +108,7 @@ void describe_run(FitRun& run, const ProfileSet& data, const FitOptions& options
   run.command = command;
 }
 
-Outcome fit_one(const std::vector<std::string>& arguments, const Settings& s, const std::string& command) {
-  const ProfileSet data = ProfileSet::load(arguments);
+Outcome fit_one(const ProfileSet& data, const Settings& s, const std::string& command) {
   FitRun run;
   report_inputs(data, run);
   const FitOptions options = fit_options(s);
@@ -148,12 +156,12 @@ void plot_fit(const std::string& png, const FitRun& run, const std::vector<std::
   args.push_back("--model");
   args.insert(args.end(), fitted_paths.begin(), fitted_paths.end());
   args.insert(args.end(), {"--title", title});
+  make_parent_folder(png);
   run_plot_script("fem/io/scripts/plot_profiles.py", args);
 }
 
 // --model graded: the homogeneous fit, then the grading's fit from its optimum.
-int fit_graded(const std::vector<std::string>& arguments, const Settings& s, const std::string& command) {
-  const ProfileSet data = ProfileSet::load(arguments);
+int fit_graded(const ProfileSet& data, const Settings& s, const std::string& command) {
   FitRun inputs;
   report_inputs(data, inputs);
   const FitOptions options = fit_options(s);
@@ -162,10 +170,8 @@ int fit_graded(const std::vector<std::string>& arguments, const Settings& s, con
   describe_run(run.homogeneous, data, options, s, command);
   print_table(std::cout, run.homogeneous);
   print_graded_table(std::cout, data, run);
-  if (!s.json.empty())
-    write_file_atomically(s.json, [&](std::ostream& out) { write_graded_json(out, data, run); });
-  if (!s.residuals.empty())
-    write_file_atomically(s.residuals, [&](std::ostream& out) { write_residual_table(out, data, run); });
+  if (!s.json.empty()) write_output(s.json, [&](std::ostream& out) { write_graded_json(out, data, run); });
+  if (!s.residuals.empty()) write_output(s.residuals, [&](std::ostream& out) { write_residual_table(out, data, run); });
   std::vector<std::string> fitted_paths;
   std::unique_ptr<ScratchFolder> scratch;
   if (!s.profiles_out.empty()) write_fitted(s.profiles_out, run.fitted, &fitted_paths);
@@ -183,11 +189,12 @@ int fit_graded(const std::vector<std::string>& arguments, const Settings& s, con
 }
 
 int fit_single(const std::vector<std::string>& arguments, const Settings& s, const std::string& command) {
-  if (s.model == "graded") return fit_graded(arguments, s, command);
-  const Outcome o = fit_one(arguments, s, command);
+  const ProfileSet data = ProfileSet::load(arguments);
+  if (s.model == "graded") return fit_graded(data, s, command);
+  const Outcome o = fit_one(data, s, command);
   print_table(std::cout, o.run);
   if (!s.json.empty())
-    write_file_atomically(s.json, [&](std::ostream& out) {
+    write_output(s.json, [&](std::ostream& out) {
       write_json(out, o.run);
       out << "\n";
     });
@@ -213,13 +220,19 @@ int fit_scan(const std::vector<std::string>& arguments, const Settings& s, const
   std::sort(folders.begin(), folders.end());
   if (folders.empty()) throw std::runtime_error(arguments[0] + ": no subfolders to scan");
 
+  std::vector<ProfileSet> sets;  // every subfolder is checked before the first fit
+  for (const auto& folder : folders) sets.push_back(ProfileSet::load({folder.string()}));
+  std::vector<Outcome> outcomes;
+  for (std::size_t i = 0; i < folders.size(); ++i) {
+    std::cout << "== " << folders[i].string() << "\n";
+    outcomes.push_back(fit_one(sets[i], s, command));
+    print_table(std::cout, outcomes.back().run);
+  }
   std::vector<FitRun> runs;
-  for (const auto& folder : folders) {
-    std::cout << "== " << folder.string() << "\n";
-    const Outcome o = fit_one({folder.string()}, s, command);
-    print_table(std::cout, o.run);
-    if (!s.profiles_out.empty()) write_fitted((fs::path(s.profiles_out) / folder.filename()).string(), o.fitted, nullptr);
-    runs.push_back(o.run);
+  for (std::size_t i = 0; i < folders.size(); ++i) {
+    if (!s.profiles_out.empty())
+      write_fitted((fs::path(s.profiles_out) / folders[i].filename()).string(), outcomes[i].fitted, nullptr);
+    runs.push_back(outcomes[i].run);
   }
   std::stable_sort(runs.begin(), runs.end(), [](const FitRun& a, const FitRun& b) { return a.alpha_deg < b.alpha_deg; });
   for (std::size_t i = 1; i < runs.size(); ++i)
@@ -228,8 +241,8 @@ int fit_scan(const std::vector<std::string>& arguments, const Settings& s, const
 
   std::cout << "\n";
   write_scan_table(std::cout, runs, command);
-  if (!s.table.empty()) write_file_atomically(s.table, [&](std::ostream& out) { write_scan_table(out, runs, command); });
-  if (!s.json.empty()) write_file_atomically(s.json, [&](std::ostream& out) { write_scan_json(out, runs, command); });
+  if (!s.table.empty()) write_output(s.table, [&](std::ostream& out) { write_scan_table(out, runs, command); });
+  if (!s.json.empty()) write_output(s.json, [&](std::ostream& out) { write_scan_json(out, runs, command); });
   if (!s.plot.empty()) {
     std::unique_ptr<ScratchFolder> scratch;
     std::string table = s.table;
@@ -238,6 +251,7 @@ int fit_scan(const std::vector<std::string>& arguments, const Settings& s, const
       table = scratch->path() + "/scan.csv";
       write_file_atomically(table, [&](std::ostream& out) { write_scan_table(out, runs, command); });
     }
+    make_parent_folder(s.plot);
     run_plot_script("fit/scripts/plot_scan.py", {s.plot, table});
   }
   return 0;
@@ -280,8 +294,6 @@ int main(int argc, char** argv) {
              s.independent_noise);
     cli.flag("quiet", "no progress lines on stderr", s.quiet);
     if (!cli.parse(argc, argv)) return 0;
-    for (const std::string* path : {&s.json, &s.plot, &s.table, &s.residuals})
-      if (!path->empty()) make_parent_folder(*path);
     if (s.model != "spectral" && s.model != "fem" && s.model != "spectral+fem" && s.model != "graded")
       throw UsageError("--model must be spectral, fem, spectral+fem or graded, got '" + s.model + "'");
     if (s.model != "graded" && (cli.given("grading") || cli.given("residuals")))
