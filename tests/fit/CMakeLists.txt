@@ -86,3 +86,7 @@ fit_cli_test(fit_cli_graded_bad_family EXIT 2 ONE_LINE_ERROR OUTPUT "orthofit: e
 fit_cli_test(fit_cli_grading_needs_graded EXIT 2 ONE_LINE_ERROR
              OUTPUT "orthofit: error: --grading and --residuals are for --model graded"
              COMMAND $<TARGET_FILE:orthofit> ${fit_data}/GG_alpha10 --model spectral --grading power)
+
+if(TARGET crosscheck_core)
+  include(crosscheck.cmake)
+endif()

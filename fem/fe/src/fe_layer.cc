@@ -6,6 +6,7 @@
 #include "fem_fe/fe_layer.hpp"
 
 #include "base_trace.hpp"
+#include "fe_view.hpp"
 
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/mpi.h>
@@ -784,6 +785,13 @@ GradedMaterial graded_material_from_expressions(const std::array<std::string, 5>
                        parsers[4]->value(p)};
   };
   return GradedMaterial(moduli, interfaces, text);
+}
+
+FiniteElementLayer::SolutionView FiniteElementLayer::view() const {
+  const auto& im = *impl_;
+  if (!im.solved) throw std::logic_error("fem: no solution yet (call base_response first)");
+  return {*im.dof, *im.fe, im.mapping, {{&im.solution[0], &im.solution[1]}}, im.material,
+          Utilities::MPI::n_mpi_processes(im.comm) == 1};
 }
 
 const FiniteElementStatistics& FiniteElementLayer::statistics() const { return impl_->stats; }
