@@ -106,9 +106,36 @@ TEST(StudyPlan, AResultChangingParameterChangesItsStagesAndWhatReadsThem) {
   StudyParameters modes = small();
   modes.modes_snapshots = 2;
   EXPECT_EQ(changed(modes), (std::vector<std::string>{"modes", "modes"}));
-  StudyParameters realizations = small();
-  realizations.realizations = 4;
-  EXPECT_EQ(changed(realizations).size(), base.size() - 2);
+}
+
+TEST(StudyPlan, MoreRealizationsKeepTheEnsembleFoldersAndChangeWhatReadsThem) {
+  // The ensemble's folder leaves the count out (dem-layer reuses its finished
+  // records); the fits and micro read every realization, so theirs change;
+  // modes read the first `snapshots per alpha` (1 here), which stay the same.
+  const auto base = plan_study(small());
+  StudyParameters more = small();
+  more.realizations = 4;
+  const auto grown = plan_study(more);
+  ASSERT_EQ(grown.stages.size(), base.stages.size());
+  for (std::size_t i = 0; i < base.stages.size(); ++i) {
+    const Stage& a = base.stages[i];
+    const Stage& b = grown.stages[i];
+    const bool reads_all = a.kind == StageKind::fit || a.kind == StageKind::micro;
+    EXPECT_EQ(a.folder != b.folder, reads_all) << a.folder << " " << b.folder;
+    if (a.kind != StageKind::ensemble) continue;
+    EXPECT_NE(a.done_mark(), b.done_mark());  // a folder done with 3 is not done with 4
+    EXPECT_EQ(b.extent_args, (std::vector<std::string>{"--realizations", "4"}));
+  }
+  // Fewer realizations than snapshots per alpha: the modes read them all, so a larger count changes them.
+  StudyParameters few = small(), fewer = small();
+  few.modes_snapshots = fewer.modes_snapshots = 4;
+  fewer.realizations = 2;
+  const auto modes_folder = [](const StudyParameters& p) {
+    for (const auto& s : plan_study(p).stages)
+      if (s.kind == StageKind::modes) return s.folder;
+    return std::string();
+  };
+  EXPECT_NE(modes_folder(few), modes_folder(fewer));
 }
 
 TEST(StudyPlan, OptionsSplitLikeAShell) {

@@ -98,4 +98,31 @@ end
   EXPECT_NE(read_file(dir.file("run3.txt")).find("1 stages run, 7 already done"), std::string::npos)
       << read_file(dir.file("run3.txt"));
   EXPECT_EQ(std::distance(fs::directory_iterator(dir.file("out/fits")), fs::directory_iterator()), 2);
+
+  // One more realization: the same ensemble folders, their finished records
+  // untouched (bytes and times), one new record each; the fit and micro that
+  // read them are new stages, the modes (first snapshot only) are not.
+  std::map<std::string, std::string> records;
+  for (const auto& e : fs::recursive_directory_iterator(dir.file("out/ensembles")))
+    if (e.path().parent_path().filename() == "realizations") records[e.path().string()] = read_file(e.path());
+  ASSERT_EQ(records.size(), 4u);
+  const auto all_times = times_of_every_file(dir.file("out"));
+  write_file(prm, read_file(prm) + "subsection ensembles\n  set realizations = 3\nend\n");
+  ASSERT_EQ(run(cmd + " > " + dir.file("run4.txt") + " 2>&1"), 0) << read_file(dir.file("run4.txt"));
+  const std::string fourth = read_file(dir.file("run4.txt"));
+  EXPECT_NE(fourth.find("5 stages run, 3 already done"), std::string::npos) << fourth;  // 2 ensembles, fit, 2 micro
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.file("out/ensembles")), fs::directory_iterator()), 2);
+  int grown = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir.file("out/ensembles")))
+    if (e.path().parent_path().filename() == "realizations") {
+      const auto old = records.find(e.path().string());
+      if (old == records.end()) {
+        ++grown;
+        EXPECT_EQ(e.path().filename(), "r000002.txt");
+        continue;
+      }
+      EXPECT_EQ(read_file(e.path()), old->second) << e.path();
+      EXPECT_EQ(e.last_write_time(), all_times.at(e.path().string())) << e.path();
+    }
+  EXPECT_EQ(grown, 2);
 }

@@ -82,6 +82,7 @@ Invocation invocation_of(std::size_t i, const StudyPlan& plan, const StudyParame
     case StageKind::ensemble:
       inv.argv = launched(p, tools.dem_layer);
       append_from(inv.argv, s.key_args, 1);
+      append_from(inv.argv, s.extent_args, 0);
       inv.argv.insert(inv.argv.end(), {"--threads", threads, "--out", dir});
       if (p.micro || p.modes) inv.argv.push_back("--save-snapshots");
       if (!p.ensembles) {

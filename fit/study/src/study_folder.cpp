@@ -64,8 +64,8 @@ bool StudyFolder::outputs_exist(const Stage& s) const {
   switch (s.kind) {
     case StageKind::critical: return file_exists(dir + "/scan.csv");
     case StageKind::ensemble: {
-      // Every record r < realizations (the count is a key argument).
-      const auto it = std::find(s.key_args.begin(), s.key_args.end(), "--realizations");
+      // Every record r < realizations.
+      const auto it = std::find(s.extent_args.begin(), s.extent_args.end(), "--realizations");
       const int n = std::stoi(*(it + 1));
       return finished_records(s) >= n;
     }
@@ -77,11 +77,11 @@ bool StudyFolder::outputs_exist(const Stage& s) const {
 }
 
 bool StudyFolder::done(const Stage& s) const {
-  return read_all(path(s) + "/stage.key") == s.key && outputs_exist(s);
+  return read_all(path(s) + "/stage.key") == s.done_mark() && outputs_exist(s);
 }
 
 void StudyFolder::mark_done(const Stage& s) const {
-  write_file_atomically(path(s) + "/stage.key", [&](std::ostream& out) { out << s.key; });
+  write_file_atomically(path(s) + "/stage.key", [&](std::ostream& out) { out << s.done_mark(); });
 }
 
 int StudyFolder::finished_records(const Stage& e) const {

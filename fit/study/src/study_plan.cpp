@@ -94,7 +94,9 @@ void finish(Stage& s, const StudyPlan& plan, const std::string& prefix, const ch
   s.key = std::string("stage: ") + kind_name(s.kind) + "\nargs:";
   for (const auto& a : s.key_args) s.key += " " + a;
   if (!s.key_note.empty()) s.key += "\n" + s.key_note;
-  for (std::size_t i : s.inputs) s.key += "\ninput: " + plan.stages[i].folder;
+  // Modes read a fixed number of snapshots (in their key_note), not the whole ensemble.
+  for (std::size_t i : s.inputs)
+    s.key += "\ninput: " + plan.stages[i].folder + (s.kind == StageKind::modes ? "" : ", " + plan.stages[i].extent);
   s.key += "\n";
   s.folder = std::string(area) + "/" + prefix + "-" + short_hash(s.key);
 }
@@ -133,8 +135,9 @@ StudyPlan plan_study(const StudyParameters& p) {
         Stage s{StageKind::ensemble, prep, alpha};
         s.key_args = {"dem-layer", "ensemble", "--protocol", prep, "--alpha", format_double(alpha)};
         append(s.key_args, layer);
-        append(s.key_args, {"--theta", list_text(p.theta), "--realizations", std::to_string(p.realizations),
-                            "--positions", std::to_string(p.positions)});
+        append(s.key_args, {"--theta", list_text(p.theta), "--positions", std::to_string(p.positions)});
+        s.extent_args = {"--realizations", std::to_string(p.realizations)};
+        s.extent = "realizations: " + std::to_string(p.realizations);
         append(s.key_args, dem_words);
         append(s.key_args, ensemble_words);
         finish(s, plan, alpha_prefix(prep, alpha), "ensembles");
@@ -175,7 +178,8 @@ StudyPlan plan_study(const StudyParameters& p) {
       for (std::size_t e : ensembles_of(prep)) {
         Stage s{StageKind::modes, prep, plan.stages[e].alpha_deg};
         s.key_args = {"dem-layer", "modes", "--response", format_double(p.modes_theta)};
-        s.key_note = "snapshots per alpha: " + std::to_string(p.modes_snapshots);
+        // The first min(k, realizations) static snapshots: the same files when the ensemble grows past k.
+        s.key_note = "snapshots per alpha: " + std::to_string(std::min(p.modes_snapshots, p.realizations));
         append(s.key_args, modes_words);
         s.inputs = {e};
         finish(s, plan, alpha_prefix(prep, s.alpha_deg), "modes");

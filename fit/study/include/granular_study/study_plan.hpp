@@ -4,7 +4,10 @@
 // options word by word, the folders of the stages it reads); its folder is a
 // readable prefix plus a short hash of the key, so changing such a parameter
 // makes a new folder and never mixes results, and changing threads, the MPI
-// launcher or the output paths changes nothing.
+// launcher or the output paths changes nothing.  An ensemble's realization
+// count is left out of its folder: it only says how many of the folder's
+// realizations are computed (dem-layer reuses the finished ones, byte for
+// byte, when the count grows), and it is part of the keys of what reads them.
 #pragma once
 
 #include "granular_study/study_parameters.hpp"
@@ -28,7 +31,11 @@ struct Stage {
   std::vector<std::string> key_args; // program, subcommand and result-changing options
   std::vector<std::size_t> inputs;   // the ensemble stages it reads (fit, micro, modes)
   std::string key_note;              // a result-changing choice that is not an argument
-  std::string key;                   // canonical text: kind, key_args, input folders
+  std::string key;                   // canonical text: kind, key_args, input folders (and their extents)
+  std::vector<std::string> extent_args;  // ensemble: "--realizations N", in the command, not in the folder name
+  std::string extent;                // ensemble: "realizations: N"
+  // What stage.key holds once the stage is done: the key and the extent computed.
+  std::string done_mark() const { return extent.empty() ? key : key + extent + "\n"; }
   std::string folder;                // relative to the output folder: "ensembles/GG_alpha10-3fa2c1d9e0"
 };
 
