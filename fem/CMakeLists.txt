@@ -9,8 +9,18 @@ add_library(granular_io
   io/src/atomic_file.cpp
   io/src/command_line.cpp
   io/src/plot.cpp
-  io/src/progress.cpp)
+  io/src/progress.cpp
+  io/src/header_lines.cpp)
 target_include_directories(granular_io PUBLIC io/include)
+# The version every output header names: git describe of the source tree, at configure time.
+execute_process(COMMAND git describe --always --dirty --tags
+  WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" OUTPUT_VARIABLE GRANULAR_SOURCE_VERSION
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE granular_git_result)
+if(NOT granular_git_result EQUAL 0 OR GRANULAR_SOURCE_VERSION STREQUAL "")
+  set(GRANULAR_SOURCE_VERSION unknown)
+endif()
+configure_file(io/src/granular_io_version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/granular_io_version.hpp" @ONLY)
+target_include_directories(granular_io PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(granular_io PUBLIC Threads::Threads)
 target_compile_definitions(granular_io PRIVATE
   GRANULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRANULAR_PYTHON="${GRANULAR_PYTHON}")

@@ -1,5 +1,7 @@
 #include "fit_core/fit_report.hpp"
 
+#include "granular_io/header_lines.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -68,6 +70,7 @@ Json run_json(const FitRun& run) {
   j["model"] = r.model;
   j["inputs"] = run.inputs;
   j["command"] = run.command;
+  j["version"] = source_version();
   j["seed"] = run.seed;
   j["weights"] = run.weighted ? "standard errors" : "uniform (no errors in the input)";
   j["noise_model"] = run.correlated_noise ? "white below the grid, smoothed by the cg kernel" : "independent points";
@@ -117,6 +120,7 @@ void write_json(std::ostream& out, const FitRun& run) { out << run_json(run).dum
 void write_scan_json(std::ostream& out, const std::vector<FitRun>& runs, const std::string& command) {
   Json j;
   j["command"] = command;
+  j["version"] = source_version();
   j["fits"] = Json::array();
   for (const auto& run : runs) j["fits"].push_back(run_json(run));
   out << j.dump(2) << "\n";
@@ -161,7 +165,11 @@ void print_table(std::ostream& out, const FitRun& run) {
 }
 
 void write_scan_table(std::ostream& out, const std::vector<FitRun>& runs, const std::string& command) {
-  out << "# kind: orthotropic-fit-scan\n# command: " << command << "\n";
+  Header h;
+  h.set("kind", "orthotropic-fit-scan");
+  if (!runs.empty()) h.set("seed", std::to_string(runs.front().seed));
+  h.set("command", command);
+  write_header_lines(out, h);
   out << "alpha_deg,preparation,G_over_E1,G_over_E1_err,E2_over_E1,E2_over_E1_err,nu21,nu21_err,tau_deg,tau_deg_err,"
          "chi2_per_dof,n_points,model\n";
   for (const auto& run : runs) {

@@ -1,6 +1,7 @@
 #include "fit_core/graded_report.hpp"
 
 #include "fit_core/fit_models.hpp"
+#include "granular_io/header_lines.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -145,6 +146,7 @@ void write_graded_json(std::ostream& out, const ProfileSet& data, const GradedRu
   j["homogeneous"] = json::parse(homogeneous.str());
   j["seed"] = run.homogeneous.seed;
   j["command"] = run.homogeneous.command;
+  j["version"] = source_version();
   out << j.dump(2) << "\n";
 }
 
@@ -156,7 +158,7 @@ void write_residual_table(std::ostream& out, const ProfileSet& data, const Grade
       << header_comment("h_over_d", data.profiles().front().header.has("h_over_d")
                                         ? data.profiles().front().header.get("h_over_d") : "")
       << header_comment("seed", std::to_string(run.homogeneous.seed))
-      << header_comment("command", run.homogeneous.command)
+      << header_comment("command", run.homogeneous.command) << header_comment("version", source_version())
       << "theta_deg,t_over_h,nn_homogeneous,tn_homogeneous,nn_graded,tn_graded\n";
   std::size_t k = 0;
   for (std::size_t i = 0; i < data.size(); ++i) {

@@ -1,6 +1,7 @@
 #include "dem_analysis/table.hpp"
 
 #include "granular_io/atomic_file.hpp"
+#include "granular_io/header_lines.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -33,7 +34,7 @@ void Table::write(const std::string& path) const {
   for (const auto& r : rows_)
     if (r.size() != columns_.size()) throw std::logic_error(path + ": ragged table row");
   write_file_atomically(path, [&](std::ostream& out) {
-    for (const auto& [k, v] : header_.entries()) out << "# " << k << ": " << v << '\n';
+    write_header_lines(out, header_);
     for (std::size_t c = 0; c < columns_.size(); ++c) out << (c ? "," : "") << columns_[c];
     out << '\n';
     for (const auto& r : rows_) {

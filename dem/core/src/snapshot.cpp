@@ -1,6 +1,7 @@
 #include "dem_core/snapshot.hpp"
 
 #include "granular_io/atomic_file.hpp"
+#include "granular_io/header_lines.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -119,8 +120,10 @@ void write_snapshot(const std::string& path, const Packing& p) {
     key("gravity", p.gravity);
     key("alpha_deg", p.alpha_deg);
     key("width", p.width);
+    Header meta;
     for (const auto& [k, v] : p.meta.entries())
-      if (!is_model_key(k)) out << "# " << k << ": " << v << "\n";
+      if (!is_model_key(k)) meta.set(k, v);
+    write_header_lines(out, meta);
     out << "grains " << p.grains.size() << "\n";
     out << "# id radius mass inertia x y rotation vx vy omega fixed\n";
     for (const Grain& g : p.grains)

@@ -5,6 +5,7 @@
 #include "dem_core/settings.hpp"
 #include "dem_core/random.hpp"
 #include "granular_io/atomic_file.hpp"
+#include "granular_io/header_lines.hpp"
 #include "granular_io/plot.hpp"
 #include "granular_io/profile.hpp"
 
@@ -49,7 +50,7 @@ long micro_degrees(double alpha_deg) { return std::lround(alpha_deg * 1e6); }
 
 // Keys of a status file that describe the preparation itself; the others are
 // the scan's settings.
-const std::vector<std::string> status_keys{"kind", "alpha_deg", "realization", "status", "command"};
+const std::vector<std::string> status_keys{"kind", "alpha_deg", "realization", "status", "command", "version"};
 
 struct StatusFile {
   long alpha_micro = 0;
@@ -149,7 +150,7 @@ CriticalScan run_critical_scan(const CriticalOptions& o) {
       h.set("status", prep.status == RelaxStatus::at_rest ? "static" : "flowing");
       h.set("command", o.command);
       write_file_atomically(work + "/" + name_of(job), [&](std::ostream& out) {
-        for (const auto& [key, value] : h.entries()) out << "# " << key << ": " << value << "\n";
+        write_header_lines(out, h);
       });
       std::lock_guard<std::mutex> lock(m);
       ++done;
@@ -181,7 +182,7 @@ CriticalScan run_critical_scan(const CriticalOptions& o) {
     Header h = critical_header(o);
     h.set("alpha_c_deg", critical_angle(pts));
     write_file_atomically(o.out_csv, [&](std::ostream& out) {
-      for (const auto& [key, value] : h.entries()) out << "# " << key << ": " << value << "\n";
+      write_header_lines(out, h);
       out << "alpha_deg,realizations,static,fraction_static\n";
       for (const auto& p : pts)
         out << format_double(p.alpha_deg) << ',' << p.realizations << ',' << p.at_rest << ','

@@ -6,6 +6,7 @@
 #include "dem_core/random.hpp"
 #include "dem_core/snapshot.hpp"
 #include "granular_io/atomic_file.hpp"
+#include "granular_io/header_lines.hpp"
 #include "granular_io/plot.hpp"
 
 #include <chrono>
@@ -28,7 +29,7 @@ namespace {
 // key is a setting (RealizationRecord::settings).
 const std::vector<std::string> record_keys{"kind",          "index",     "realization_seed", "status",
                                            "h",             "width",     "columns",          "positions",
-                                           "missing_positions", "wall_seconds", "command"};
+                                           "missing_positions", "wall_seconds", "command", "version"};
 
 }  // namespace
 
@@ -49,7 +50,7 @@ void write_record(const std::string& path, const RealizationRecord& r) {
   h.set("wall_seconds", r.wall_seconds);
   h.set("command", r.command);
   write_file_atomically(path, [&](std::ostream& out) {
-    for (const auto& [key, value] : h.entries()) out << "# " << key << ": " << value << "\n";
+    write_header_lines(out, h);
     for (const BaseForceChange& b : r.responses) {
       out << "response " << format_double(b.theta_deg) << ' ' << format_double(b.load_t) << ' ' << b.load_id << ' '
           << (b.ok ? 1 : 0) << ' ' << b.steps << ' ' << format_double(b.load_ux) << ' ' << format_double(b.load_uy)
@@ -244,7 +245,8 @@ Header record_settings(const Header& profile_header) {
       "kind", "source", "command",                                // constants and provenance
       "theta_deg", "h_over_d", "width_over_h", "n_realizations",  // per-profile values
       "cg_kernel", "w_over_d", "grid_spacing_over_d",             // profiles are always recomputed from the records
-      "load_rule"};                                               // a sentence made of the load_* settings
+      "load_rule",                                                // a sentence made of the load_* settings
+      "version"};                                                 // of the program that wrote a snapshot read back
   return without_keys(profile_header, per_run);
 }
 

@@ -1,5 +1,7 @@
 #include "granular_io/profile.hpp"
 
+#include "granular_io/header_lines.hpp"
+
 #include "granular_io/atomic_file.hpp"
 
 #include <algorithm>
@@ -182,7 +184,7 @@ void write_profile(std::ostream& out, const Profile& p) {
     for (const auto& [k, v] : header.entries()) h.set(k, v);
     header = h;
   }
-  for (const auto& [k, v] : header.entries()) out << "# " << k << ": " << v << '\n';
+  write_header_lines(out, header);
   out << (p.has_errors ? "t_over_h,sigma_nn,sigma_nn_err,sigma_tn,sigma_tn_err\n" : "t_over_h,sigma_nn,sigma_tn\n");
   for (std::size_t i = 0; i < p.size(); ++i) {
     out << format_double(p.t_over_h[i]) << ',' << format_double(p.sigma_nn[i]);
