@@ -1,3 +1,7 @@
+# Where the time of one ensemble angle goes (plain C++, any build).
+add_executable(bench_study_cost bench/bench_study_cost.cpp)
+target_link_libraries(bench_study_cost PRIVATE dem_app dem_response dem_core granular_io)
+
 # granular-study: the whole study in one command.  Plain C++ but for the one
 # TU that reads the .prm files with deal.II's ParameterHandler, hence only
 # in the deal.II build.

@@ -12,15 +12,18 @@ namespace {
 
 constexpr double program_overhead = 3;
 
+// CPU seconds of one core, bench_study_cost at 3600 grains (cost_model.hpp).
 double preparation_seconds(const std::string& prep, int grains) {
   const double n = grains / 1000.0;
-  return 0.1 + (prep == "RL" ? 1.1 : 2.5) * std::pow(n, 1.5);
+  return 0.1 + (prep == "RL" ? 5.0 : 5.3) * std::pow(n, 1.5);
 }
 
-double response_seconds(int grains) { return 0.18 * grains / 1000.0; }
+double response_seconds(int grains) { return 0.057 * grains / 1000.0; }
+double reference_seconds(int grains) { return 0.035 * grains / 1000.0; }
 
-// Responses of a packing: positions are reduced to about width / h = 7 at most.
-int responses_per_packing(const StudyParameters& p) { return int(p.theta.size()) * std::min(p.positions, 7); }
+// Responses of a packing: dem-layer keeps the positions at least h apart,
+// floor(L / h) = 6 of them at L / h = 6.85 (width_over_h 7 nominal).
+int responses_per_packing(const StudyParameters& p) { return int(p.theta.size()) * std::min(p.positions, 6); }
 
 }  // namespace
 
@@ -37,7 +40,7 @@ int launcher_ranks(const std::string& launcher) {
 }
 
 double CostModel::packing_seconds(const std::string& preparation, int grains, int responses) {
-  return preparation_seconds(preparation, grains) + responses * response_seconds(grains);
+  return preparation_seconds(preparation, grains) + reference_seconds(grains) + responses * response_seconds(grains);
 }
 
 CostModel::CostModel(const StudyPlan& plan, const StudyParameters& p, const StudyFolder& folder)

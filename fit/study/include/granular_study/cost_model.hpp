@@ -2,11 +2,13 @@
 // from the wall_seconds of finished realization records: an ensemble with
 // records of its own uses their mean; otherwise the model below is scaled by
 // measured / modelled over every record of the study.  The model (CPU
-// seconds of one core, measured on this project's 2-core machine; N grains,
-// n = N / 1000):
-//   preparation   GG 2.5 n^1.5 s, RL 1.1 n^1.5 s (+ 0.1 s); a critical-scan
-//                 preparation 1.5 times that (layers that flow run to the budget)
-//   MD response   0.18 n s each (theta x positions per packing)
+// seconds of one core, bench_study_cost at 3600 grains, alpha 10, default
+// DEM settings; N grains, n = N / 1000):
+//   preparation   GG 5.3 n^1.5 s, RL 5.0 n^1.5 s (+ 0.1 s), more than half of
+//                 it the free-dynamics rest test; a critical-scan preparation
+//                 1.5 times that (layers that flow run the whole free time)
+//   MD response   0.035 n s per packing (the unloaded reference) + 0.057 n s
+//                 each (theta x min(positions, 6) per packing)
 //   fit           per angle: spectral 0.5 s, spectral+fem 2 s, fem 40 s
 //   micro         0.02 n s per snapshot; modes 0.5 + 2.9 n^3 s per snapshot
 //   every program start with its figure: 3 s

@@ -1,0 +1,232 @@
+#!/usr/bin/env python3
+"""Correlation between the load positions of one packing, and the ensemble
+size it calls for.
+
+Reads the realization records of one or more `dem-layer ensemble` folders
+(OUT/realizations/r*.txt), coarse-grains every accepted response exactly as
+the profile builder does (Gaussian of standard deviation w, t measured from
+the load point, in units of the ensemble's mean h) and, for each theta, takes
+sigma_nn h / F0 at the peak of the ensemble mean.  A one-way random-effects
+analysis of variance over packings splits the variance of one response into
+a between-packing part s_b^2 (what all positions of a packing share) and a
+within-packing part s_w^2; the intra-packing correlation is
+rho = s_b^2 / (s_b^2 + s_w^2), and the standard error of a mean over P
+packings of K positions is sqrt((s_b^2 + s_w^2 / K) / P).
+
+From the largest variance found and the costs of one preparation and one
+response it prints, for each K up to the most positions a packing takes,
+the packings P that reach the target error and their CPU time.
+
+    position_correlation.py data/dem/GG_alpha00 data/dem/GG_alpha10 ... \
+        [--target 0.002] [--prep-seconds 17] [--response-seconds 0.6] [--check]
+
+--check compares the recomputed mean and standard error at every grid point
+with the folder's profile_theta*.csv (written by dem-layer) and exits 1 if
+they differ by more than 1e-9 of the peak.
+"""
+import argparse
+import glob
+import math
+import os
+import random
+import sys
+
+
+def read_record(path):
+    """(header dict, [response dicts]) of one realization record."""
+    header, responses = {}, []
+    with open(path) as f:
+        lines = f.read().split("\n")
+    i = 0
+    complete = False
+    while i < len(lines):
+        line = lines[i]
+        i += 1
+        if line.startswith("# "):
+            key, _, value = line[2:].partition(": ")
+            header[key] = value
+            continue
+        if line == "end":
+            complete = True
+            break
+        if not line:
+            continue
+        w = line.split()
+        if w[0] != "response":
+            sys.exit(f"{path}: bad response line '{line}'")
+        r = {"theta": float(w[1]), "load_t": float(w[2]), "ok": w[4] == "1", "base": []}
+        if r["ok"]:
+            for _ in range(int(w[8])):
+                t, dfx, dfy = map(float, lines[i].split())
+                r["base"].append((t, dfx, dfy))
+                i += 1
+        responses.append(r)
+    if not complete:
+        sys.exit(f"{path}: incomplete record")
+    return header, responses
+
+
+def read_ensemble(folder):
+    files = sorted(glob.glob(os.path.join(folder, "realizations", "r*.txt")))
+    if not files:
+        sys.exit(f"{folder}: no realization records in {folder}/realizations")
+    records = [read_record(p) for p in files]
+    return [(h, r) for h, r in records if h.get("status") == "static"]
+
+
+def grid_of(width, h, spacing):
+    """The profile builder's grid, t / h, over one period (ProfileGrid::t_over_h)."""
+    n = max(8, round(width / spacing))
+    period = width / h
+    return [-0.5 * period + i * period / n for i in range(n)], period
+
+
+def kernel_shape(period, sigma):
+    return lambda d: sum(math.exp(-0.5 * (d + m * period) ** 2 / sigma**2) for m in (-1, 0, 1))
+
+
+def sigma_nn(response, grid, period, h, width, sigma, points, total):
+    """sigma_nn h / F0 of one response at the grid points `points`
+    (CoarseGrainingKernel::density, Gaussian; sigma = w / h).  The kernel's
+    normalisation on the grid (`total`, the same for every x while the grid
+    step is far below sigma) is kept, so the numbers agree to rounding; images
+    beyond the nearest ones weigh exp(-(period / sigma)^2 / 2), nothing."""
+    n = len(grid)
+    dt = period / n
+    shape = kernel_shape(period, sigma)
+    out = [0.0] * len(points)
+    for t, _, dfy in response["base"]:
+        x = math.remainder(t - response["load_t"], width) / h
+        for j, i in enumerate(points):
+            out[j] += -dfy * shape(math.remainder(grid[i] - x, period)) / (total * dt)
+    return out
+
+
+def anova(groups):
+    """(mean, s_b^2, s_w^2) of the one-way random-effects model (unbalanced
+    groups allowed; empty groups ignored).  s_b^2 is the unbiased moment
+    estimate, negative when the packings scatter less than chance would make them."""
+    groups = [g for g in groups if g]
+    P = len(groups)
+    N = sum(len(g) for g in groups)
+    mean = sum(sum(g) for g in groups) / N
+    means = [sum(g) / len(g) for g in groups]
+    ssw = sum((y - m) ** 2 for g, m in zip(groups, means) for y in g)
+    ssb = sum(len(g) * (m - mean) ** 2 for g, m in zip(groups, means))
+    msw = ssw / (N - P)
+    msb = ssb / (P - 1)
+    n0 = (N - sum(len(g) ** 2 for g in groups) / N) / (P - 1)
+    return mean, (msb - msw) / n0, msw
+
+
+def pooled_rho(table, picks):
+    """sum s_b^2 / sum (s_b^2 + s_w^2) over every (folder, theta), with the packings
+    of each folder taken as picks[folder] (the same resampling for all its theta)."""
+    b = w = 0.0
+    for folder, groups in table:
+        _, sb2, sw2 = anova([groups[i] for i in picks[folder]])
+        b, w = b + sb2, w + sw2
+    return b / (b + w)
+
+
+def check_against_profiles(folder, theta, grid, per_packing):
+    """Mean over packings and standard error over packings, against profile_theta*.csv."""
+    path = os.path.join(folder, "profile_theta%+04d.csv" % round(theta))
+    if not os.path.exists(path):
+        return f"{path}: missing"
+    rows = [l.split(",") for l in open(path) if l and l[0] not in "#t"]
+    P = len(per_packing)
+    peak = max(abs(float(r[1])) for r in rows)
+    worst = 0.0
+    for i, r in enumerate(rows):
+        m = [sum(p[i] for p in pk) / len(pk) for pk in per_packing]
+        mean = sum(m) / P
+        err = math.sqrt(sum((x - mean) ** 2 for x in m) / (P - 1) / P)
+        worst = max(worst, abs(mean - float(r[1])) / peak, abs(err - float(r[2])) / peak)
+    return worst
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("folders", nargs="+")
+    ap.add_argument("--w", type=float, default=6.0, help="coarse-graining width, <d> (dem-layer --w)")
+    ap.add_argument("--spacing", type=float, default=0.5, help="profile grid step, <d>")
+    ap.add_argument("--target", type=float, default=0.002, help="standard error wanted at the peak, sigma h / F0")
+    ap.add_argument("--prep-seconds", type=float, default=17.0, help="CPU seconds of one preparation")
+    ap.add_argument("--response-seconds", type=float, default=0.6, help="CPU seconds of one MD response")
+    ap.add_argument("--theta-count", type=int, default=5, help="overload angles per position")
+    ap.add_argument("--bootstrap", type=int, default=400, help="resamplings of the packings for the error of rho")
+    ap.add_argument("--check", action="store_true", help="compare with the folder's profile CSVs")
+    a = ap.parse_args()
+
+    rng = random.Random(1)
+    print("folder theta P K t_peak mean s_w s_b^2 rho se(P,K)")
+    rows, worst_check, most_positions = [], 0.0, 1000
+    for folder in a.folders:
+        records = read_ensemble(folder)
+        h = sum(float(hd["h"]) for hd, _ in records) / len(records)
+        width = float(records[0][0]["width"])
+        most_positions = min(most_positions, max(1, int(width // h)))
+        grid, period = grid_of(width, h, a.spacing)
+        shape = kernel_shape(period, a.w / h)
+        total = sum(shape(math.remainder(g, period)) for g in grid)
+        # every grid point for the check, else those within h of the load (the peak is there)
+        points = [i for i, g in enumerate(grid) if a.check or abs(g) <= 1.0]
+        thetas = sorted({r["theta"] for _, rs in records for r in rs})
+        for theta in thetas:
+            # one list per packing, empty when none of its responses at theta was accepted
+            per_packing = [[sigma_nn(r, grid, period, h, width, a.w / h, points, total)
+                            for r in rs if r["ok"] and r["theta"] == theta] for _, rs in records]
+            if a.check:
+                c = check_against_profiles(folder, theta, grid, [pk for pk in per_packing if pk])
+                if isinstance(c, str):
+                    sys.exit(c)
+                worst_check = max(worst_check, c)
+            used = [pk for pk in per_packing if pk]
+            mean_profile = [sum(sum(p[j] for p in pk) / len(pk) for pk in used) / len(used)
+                            for j in range(len(points))]
+            jpk = max(range(len(points)), key=lambda j: mean_profile[j])
+            groups = [[p[jpk] for p in pk] for pk in per_packing]
+            mean, sb2, sw2 = anova(groups)
+            P = sum(1 for g in groups if g)
+            K = sum(len(g) for g in groups) / P
+            se = math.sqrt((max(sb2, 0) + sw2 / K) / P)
+            rows.append((folder, theta, sb2, sw2, groups))
+            print(f"{os.path.basename(os.path.normpath(folder))} {theta:+.0f} {P} {K:.2f} {grid[points[jpk]]:+.3f} "
+                  f"{mean:.4f} {math.sqrt(sw2):.4f} {sb2:+.2e} {sb2 / (sb2 + sw2):+.3f} {se:.4f}")
+
+    table = [(folder, groups) for folder, _, _, _, groups in rows]
+    sizes = {folder: len(groups) for folder, groups in table}
+    rho = pooled_rho(table, {f: range(n) for f, n in sizes.items()})
+    boot = [pooled_rho(table, {f: [rng.randrange(n) for _ in range(n)] for f, n in sizes.items()})
+            for _ in range(a.bootstrap)]
+    bm = sum(boot) / len(boot)
+    rho_err = math.sqrt(sum((x - bm) ** 2 for x in boot) / (len(boot) - 1))
+    # The design uses theta = 0, the highest peak, at the angle where it scatters most.
+    at_zero = [r for r in rows if r[1] == 0] or rows
+    sw2 = max(r[3] for r in at_zero)
+    sb2 = max(0.0, rho) / (1 - max(0.0, rho)) * sw2
+    print(f"\npooled intra-packing correlation rho = {rho:.3f} +- {rho_err:.3f} (sum of s_b^2 over sum of s_b^2 + s_w^2, "
+          f"{len(rows)} (folder, theta); error: {a.bootstrap} bootstrap resamplings of the packings)")
+    print(f"largest scatter of one response at theta = 0: s_w = {math.sqrt(sw2):.4f} (sigma h / F0); "
+          f"s_b = {math.sqrt(sb2):.4f} from the pooled rho")
+    print(f"\nfor a standard error {a.target} at the peak, {a.theta_count} theta per position, "
+          f"{a.prep_seconds} s per preparation, {a.response_seconds} s per response:")
+    print("K P responses_per_theta se cpu_seconds_per_angle")
+    best = None
+    for K in range(1, most_positions + 1):
+        P = math.ceil((sb2 + sw2 / K) / a.target**2)
+        se = math.sqrt((sb2 + sw2 / K) / P)
+        cost = P * (a.prep_seconds + K * a.theta_count * a.response_seconds)
+        print(f"{K} {P} {P * K} {se:.4f} {cost:.0f}")
+        if best is None or cost < best[2]:
+            best = (K, P, cost)
+    print(f"cheapest: {best[1]} packings x {best[0]} positions, {best[2]:.0f} CPU s per angle")
+    if a.check:
+        print(f"\ncheck against the profile CSVs: largest difference {worst_check:.2e} of the peak")
+        if not worst_check < 1e-9:
+            sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()
