@@ -18,7 +18,7 @@ response it prints, for each K up to the most positions a packing takes,
 the packings P that reach the target error and their CPU time.
 
     position_correlation.py data/dem/GG_alpha00 data/dem/GG_alpha10 ... \
-        [--target 0.002] [--prep-seconds 17] [--response-seconds 0.6] [--check]
+        [--target 0.002] [--prep-seconds 36.5] [--response-seconds 0.21] [--check]
 
 --check compares the recomputed mean and standard error at every grid point
 with the folder's profile_theta*.csv (written by dem-layer) and exits 1 if
@@ -152,8 +152,8 @@ def main():
     ap.add_argument("--w", type=float, default=6.0, help="coarse-graining width, <d> (dem-layer --w)")
     ap.add_argument("--spacing", type=float, default=0.5, help="profile grid step, <d>")
     ap.add_argument("--target", type=float, default=0.002, help="standard error wanted at the peak, sigma h / F0")
-    ap.add_argument("--prep-seconds", type=float, default=17.0, help="CPU seconds of one preparation")
-    ap.add_argument("--response-seconds", type=float, default=0.6, help="CPU seconds of one MD response")
+    ap.add_argument("--prep-seconds", type=float, default=36.5, help="CPU seconds of one preparation (GG, 3600 grains)")
+    ap.add_argument("--response-seconds", type=float, default=0.21, help="CPU seconds of one MD response (3600 grains)")
     ap.add_argument("--theta-count", type=int, default=5, help="overload angles per position")
     ap.add_argument("--bootstrap", type=int, default=400, help="resamplings of the packings for the error of rho")
     ap.add_argument("--check", action="store_true", help="compare with the folder's profile CSVs")
