@@ -9,7 +9,8 @@ add_library(dem_app
   src/vtu.cpp
   src/micro.cpp
   src/modes.cpp
-  src/fields.cpp)
+  src/fields.cpp
+  src/decompose.cpp)
 target_include_directories(dem_app PUBLIC include)
 target_link_libraries(dem_app PUBLIC dem_response dem_analysis dem_core granular_io)
 

@@ -87,7 +87,7 @@ std::vector<std::vector<double>> ProfileMisfit::evaluate(const std::string& key,
         have_smoothed = true;
       }
       std::vector<double> nn, tn;
-      smoothed.at_theta(data_.theta_deg(file), nn, tn);
+      smoothed.combined(data_.load(file).normal, data_.load(file).tangential, nn, tn);
       const ProfileSampling& sampling = data_.sampling(file);
       nn = sampling.at_points(nn);
       tn = sampling.at_points(tn);

@@ -80,7 +80,13 @@ ProfileSet::ProfileSet(std::vector<Profile> profiles, std::vector<std::string> n
         fail("preparation '" + preparation + "' differs from '" + preparation_ + "' in " + names_[0]);
       }
       const double theta = p.header.number("theta_deg");
-      if (!(std::abs(theta) < 90)) fail("theta_deg = " + format_double(theta) + " is outside (-90, 90)");
+      const std::string part = p.header.get_or("load_part", "");
+      if (part.empty()) {
+        if (!(std::abs(theta) < 90)) fail("theta_deg = " + format_double(theta) + " is outside (-90, 90)");
+      } else if (!(part == "normal" && theta == 0) && !(part == "tangential" && theta == 90)) {
+        fail("load_part '" + part + "' with theta_deg = " + format_double(theta) +
+             " (a part is normal at theta 0 or tangential at theta 90)");
+      }
       const double width = p.header.number("width_over_h");
       if (!(width > 0)) fail("width_over_h must be > 0");
       if (!(p.header.number_or("load_width_over_h", 0.0) >= 0)) fail("load_width_over_h must be >= 0");
@@ -127,6 +133,14 @@ void ProfileSet::take_points_on_period(std::size_t i, double width, const Coarse
 
 double ProfileSet::theta_deg(std::size_t i) const { return profiles_.at(i).header.number("theta_deg"); }
 
+LoadComponents ProfileSet::load(std::size_t i) const {
+  const std::string part = profiles_.at(i).header.get_or("load_part", "");
+  if (part == "normal") return {1, 0};
+  if (part == "tangential") return {0, 1};
+  const double theta = theta_deg(i) * pi / 180;
+  return {std::cos(theta), std::sin(theta)};
+}
+
 CoarseGrainingKernel ProfileSet::kernel(std::size_t i) const {
   return CoarseGrainingKernel::from_header(profiles_.at(i).header);
 }
@@ -158,8 +172,8 @@ std::vector<SumRuleCheck> ProfileSet::check_sum_rules() const {
       c.integral_nn += w[k] * profiles_[i].sigma_nn[k];
       c.integral_tn += w[k] * profiles_[i].sigma_tn[k];
     }
-    c.expected_nn = std::cos(c.theta_deg * pi / 180);
-    c.expected_tn = std::sin(c.theta_deg * pi / 180);
+    c.expected_nn = load(i).normal;
+    c.expected_tn = load(i).tangential;
     c.checked = samplings_[i].covers_period();
     c.sampled_length = samplings_[i].sampled_length();
     c.ok = !c.checked || (std::abs(c.integral_nn - c.expected_nn) <= sum_rule_tolerance &&

@@ -200,6 +200,37 @@ TEST_F(DemLayerCli, EnsembleAveragesItsRealizationsWithTheSumRules) {
   EXPECT_EQ(p.header.get("seed"), "7");
 }
 
+// A linear ensemble is its parts recombined: cos(theta) R_n + sin(theta) R_t is
+// each theta profile (to round-off), and the parts obey their sum rules.
+TEST_F(DemLayerCli, DecomposeGivesPartsThatRebuildEveryThetaProfile) {
+  const Outcome e = dem_layer("ensemble --protocol RL --grains 60 --alpha 5 --theta -30,0,40 --positions 2 "
+                              "--realizations 2 --seed 7 --method linear --out lin_ens");
+  ASSERT_EQ(e.status, 0) << e.err;
+  const Outcome r = dem_layer("decompose lin_ens --out parts");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Profile n = read_profile(path("parts/profile_theta+000.csv")), t = read_profile(path("parts/profile_theta+090.csv"));
+  EXPECT_EQ(n.header.get("load_part"), "normal");
+  EXPECT_EQ(t.header.get("load_part"), "tangential");
+  EXPECT_EQ(t.header.get("command"), "dem-layer decompose lin_ens --out parts");
+  EXPECT_EQ(t.header.get("seed"), "7");
+  EXPECT_NEAR(n.integral_nn(), 1, 1e-8);
+  EXPECT_NEAR(n.integral_tn(), 0, 1e-8);
+  EXPECT_NEAR(t.integral_nn(), 0, 1e-8);
+  EXPECT_NEAR(t.integral_tn(), 1, 1e-8);
+  for (double theta : {-30.0, 0.0, 40.0}) {
+    const Profile p = read_profile(path("lin_ens/") + profile_file_name(theta));
+    ASSERT_EQ(p.size(), n.size());
+    const double c = std::cos(theta * M_PI / 180), s = std::sin(theta * M_PI / 180);
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      EXPECT_NEAR(c * n.sigma_nn[k] + s * t.sigma_nn[k], p.sigma_nn[k], 1e-10) << theta;
+      EXPECT_NEAR(c * n.sigma_tn[k] + s * t.sigma_tn[k], p.sigma_tn[k], 1e-10) << theta;
+    }
+  }
+  expect_refused("decompose nowhere --out p2", 1, {"nowhere"});
+  expect_refused("decompose lin_ens --theta 0 --out p2", 1, {"two different theta"});
+  expect_refused("decompose lin_ens --theta 0,45 --out p2", 1, {"theta = 45"});
+}
+
 // Below the angle of repose every layer comes to rest, far above it none does: the static
 // fractions are 1 and 0, and alpha_c, where the interpolated fraction is 1/2, is their midpoint.
 TEST_F(DemLayerCli, CriticalScanFindsStaticAndFlowingAngles) {

@@ -253,6 +253,35 @@ TEST(Response, LoadGrainFollowsTheRule) {
   }
 }
 
+TEST(Response, LoadDepthTakesTheGrainAtThatDepthBelowTheSurfaceGrain) {
+  const Packing& p = small_layer(Protocol::RL).packing;
+  const LoadRule surface;
+  LoadRule deep;
+  deep.depth = 2.5;
+  const ContactForces f = compute_contact_forces(p);
+  std::vector<int> z(p.grains.size(), 0);
+  for (const Contact& c : f.contacts)
+    if (c.fn > 0) ++z[c.i], ++z[c.j];
+  int checked = 0;
+  for (double t0 : {3.0, 9.0, 15.0}) {
+    LoadPoint top, below;
+    if (!choose_load_grain(p, t0, surface, top)) continue;
+    ASSERT_TRUE(choose_load_grain(p, t0, deep, below));
+    const Grain &a = p.grains[top.grain], &b = p.grains[below.grain];
+    // A dense packing has no void as large as a grain: some centre with 3
+    // contacts lies within 1 d of any point inside it.
+    const double dx = periodic_dx(b.x - a.x, p.width), dy = b.y - (a.y - 2.5);
+    EXPECT_LT(std::hypot(dx, dy), 1.0) << "t0 = " << t0;
+    EXPECT_GT(a.y - b.y, 1.5) << "t0 = " << t0;
+    EXPECT_LT(a.y - b.y, 3.5) << "t0 = " << t0;
+    EXPECT_FALSE(b.fixed);
+    EXPECT_GE(z[below.grain], deep.min_contacts);
+    EXPECT_EQ(below.t, b.x);
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
+}
+
 // Far above the angle of repose (about 20 deg for mu = 0.5) no static layer exists: the
 // preparation must end, within its budget, with the status "flowing".
 TEST(StaticLayerLimit, SteepLayerIsReportedAsFlowing) {

@@ -84,6 +84,9 @@ void ResponseArgs::declare(CommandLine& cl) {
   cl.option("method", "md (relax to the new equilibrium) or linear (stiffness matrix)", method);
   cl.option("positions", "load positions per packing (spaced by >= h)", s.positions);
   cl.option("F0", "overload, <m> g", s.response.F0);
+  cl.option("load-depth",
+            "load the grain closest to this far below the centre of the chosen surface grain, <d> (0: that grain)",
+            s.load_rule.depth);
   cl.option("response-tolerance", "rest criterion (force, torque) of the response relaxations",
             s.response.relax.rest.force);
   cl.option("w", "Gaussian coarse-graining width (standard deviation), <d>", s.w_over_d);
@@ -97,6 +100,7 @@ ResponseSetup ResponseArgs::get() {
   if (s.positions < 1) throw UsageError("--positions must be >= 1");
   if (!(s.response.F0 > 0)) throw UsageError("--F0 must be > 0");
   if (!(s.w_over_d > 0)) throw UsageError("--w must be > 0");
+  if (!(s.load_rule.depth >= 0)) throw UsageError("--load-depth must be >= 0");
   if (!(s.response.relax.rest.force > 0)) throw UsageError("--response-tolerance must be > 0");
   s.response.relax.rest.torque = s.response.relax.rest.force;
   return s;
@@ -114,7 +118,8 @@ std::string option_for_setting(const std::string& key) {
       {"thetas_deg", "--theta"},               {"method", "--method"},
       {"positions_per_packing", "--positions"}, {"F0_over_mg", "--F0"},
       {"response_rest_force", "--response-tolerance"}, {"response_rest_torque", "--response-tolerance"},
-      {"w_over_d", "--w"},                     {"prestress", "--prestress"}};
+      {"w_over_d", "--w"},                     {"prestress", "--prestress"},
+      {"load_depth", "--load-depth"}};
   const auto it = options.find(key);
   if (it != options.end()) return it->second;
   if (key == "flow_rule") return "--flow-rule";

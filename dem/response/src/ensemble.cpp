@@ -62,7 +62,7 @@ void write_record(const std::string& path, const RealizationRecord& r) {
   });
 }
 
-RealizationRecord read_record(const std::string& path) {
+RealizationRecord read_record(const std::string& path, RecordUse use) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot open realization record '" + path + "'");
   RealizationRecord r;
@@ -104,7 +104,8 @@ RealizationRecord read_record(const std::string& path) {
     r.responses.push_back(std::move(b));
   }
   if (!complete || h.get_or("kind", "") != "dem-realization") fail("incomplete or not a realization record");
-  if (!h.has("realization_seed") && h.has("config"))
+  const bool without_settings = !h.has("realization_seed") && h.has("config");
+  if (without_settings && use == RecordUse::resume)
     fail("written by an earlier dem-layer, without its settings; use another --out");
   const auto key = [&](const char* name) -> const std::string& {
     if (!h.has(name)) fail(std::string("missing header key '") + name + "'");
@@ -112,7 +113,7 @@ RealizationRecord read_record(const std::string& path) {
   };
   try {
     r.index = std::stoi(key("index"));
-    r.seed = std::stoull(key("realization_seed"));
+    r.seed = std::stoull(key(without_settings ? "seed" : "realization_seed"));
     r.at_rest = key("status") == "static";
     r.h = std::stod(key("h"));
     r.width = std::stod(key("width"));
@@ -120,7 +121,7 @@ RealizationRecord read_record(const std::string& path) {
     r.missing_positions = std::stoi(key("missing_positions"));
     r.wall_seconds = std::stod(key("wall_seconds"));
     r.F0 = std::stod(key("F0_over_mg"));
-    r.command = key("command");
+    r.command = without_settings ? h.get_or("command", "") : key("command");
   } catch (const std::invalid_argument&) {
     fail("a header value is not a number");
   } catch (const std::out_of_range&) {
@@ -162,17 +163,25 @@ std::string theta_key(double theta) { return format_double(theta); }
 
 }  // namespace
 
-std::vector<Profile> ensemble_profiles(const std::vector<RealizationRecord>& records, const ResponseSetup& s,
-                                       const Header& base) {
+ProfileGrid ensemble_grid(const std::vector<RealizationRecord>& records, double spacing) {
   double h_sum = 0, width = 0;
   int n_static = 0;
   for (const auto& r : records)
     if (r.at_rest) h_sum += r.h, width = r.width, ++n_static;
   if (n_static == 0) throw std::runtime_error("no realization reached static equilibrium: no profile");
+  for (const auto& r : records)
+    if (r.at_rest && std::abs(r.width - width) > 1e-9 * width) throw std::runtime_error("realizations of different widths");
   ProfileGrid grid;
   grid.width = width;
   grid.h = h_sum / n_static;
-  grid.spacing = s.grid_spacing;
+  grid.spacing = spacing;
+  return grid;
+}
+
+std::vector<Profile> ensemble_profiles(const std::vector<RealizationRecord>& records, const ResponseSetup& s,
+                                       const Header& base) {
+  const ProfileGrid grid = ensemble_grid(records, s.grid_spacing);
+  const double width = grid.width;
   const CoarseGrainingKernel kernel(CoarseGrainingKernel::parse_type(s.kernel), s.w_over_d / grid.h);
   std::vector<Profile> out;
   for (double theta : s.theta_deg) {
@@ -180,7 +189,6 @@ std::vector<Profile> ensemble_profiles(const std::vector<RealizationRecord>& rec
     int used = 0, discarded = 0;
     for (const auto& r : records) {
       if (!r.at_rest) continue;
-      if (std::abs(r.width - width) > 1e-9 * width) throw std::runtime_error("realizations of different widths");
       std::vector<ResponseProfile> mine;
       for (const auto& b : r.responses) {
         if (theta_key(b.theta_deg) != theta_key(theta)) continue;
@@ -229,7 +237,10 @@ Header profile_header(const Header& preparation, const ResponseSetup& s, std::ui
   h.set("positions_per_packing", s.positions);
   h.set("load_rule", "top grain within " + format_double(s.load_rule.window) + " d of the target, top within " +
                          format_double(s.load_rule.surface_depth) + " d of the surface, >= " +
-                         std::to_string(s.load_rule.min_contacts) + " contacts");
+                         std::to_string(s.load_rule.min_contacts) + " contacts" +
+                         (s.load_rule.depth > 0 ? "; load on the grain closest to " +
+                                                      format_double(s.load_rule.depth) + " d below its centre"
+                                                : ""));
   for (const auto& [key, value] : settings.entries())
     if (!h.has(key)) h.set(key, value);
   return h;
@@ -275,9 +286,10 @@ std::string record_path(const std::string& dir, int r) {
   return dir + "/realizations/" + name;
 }
 
-// The finished records in dir/realizations (r000123.txt; temporaries are not
-// records), by index, each checked against this run's settings.
-std::map<int, RealizationRecord> finished_records(const std::string& dir, const Header& settings) {
+// The records in dir/realizations (r000123.txt; temporaries are not records),
+// by index.
+std::map<int, RealizationRecord> records_in(const std::string& dir, RecordUse use,
+                                            const std::function<void(const RealizationRecord&)>& check) {
   std::map<int, RealizationRecord> out;
   const std::filesystem::path folder = dir + "/realizations";
   if (!std::filesystem::is_directory(folder)) return out;
@@ -287,17 +299,34 @@ std::map<int, RealizationRecord> finished_records(const std::string& dir, const 
     char tail = 0;
     if (name.size() != 11 || std::sscanf(name.c_str(), "r%6d.tx%c", &r, &tail) != 2 || tail != 't' || r < 0)
       continue;
-    RealizationRecord rec = read_record(entry.path());
+    RealizationRecord rec = read_record(entry.path(), use);
     if (rec.index != r)
       throw std::runtime_error("realization record '" + entry.path().string() + "' holds realization " +
                                std::to_string(rec.index));
-    require_same_settings(settings, rec.settings, "the finished realizations in " + dir);
+    check(rec);
     out.emplace(r, std::move(rec));
   }
   return out;
 }
 
+// The finished records, each checked against this run's settings.
+std::map<int, RealizationRecord> finished_records(const std::string& dir, const Header& settings) {
+  return records_in(dir, RecordUse::resume, [&](const RealizationRecord& rec) {
+    require_same_settings(settings, rec.settings, "the finished realizations in " + dir);
+  });
+}
+
 }  // namespace
+
+std::vector<RealizationRecord> read_records(const std::string& dir) {
+  if (!std::filesystem::is_directory(dir + "/realizations"))
+    throw std::runtime_error("'" + dir + "' holds no realizations/ folder of an ensemble");
+  std::vector<RealizationRecord> out;
+  for (auto& [index, rec] : records_in(dir, RecordUse::analysis, [](const RealizationRecord&) {}))
+    out.push_back(std::move(rec));
+  if (out.empty()) throw std::runtime_error("'" + dir + "/realizations' holds no realization record");
+  return out;
+}
 
 EnsembleSummary run_ensemble(const EnsembleOptions& o) {
   if (o.realizations < 1) throw std::invalid_argument("need at least one realization");

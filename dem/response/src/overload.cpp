@@ -44,7 +44,17 @@ bool choose_load_grain(const Packing& p, double t0, const LoadRule& rule, LoadPo
     const double d = std::abs(periodic_dx(g.x - t0, p.width));
     if (d < best) best = d, out = {k, g.x}, found = true;
   }
-  return found;
+  if (!found || !(rule.depth > 0)) return found;
+  const Grain& top = p.grains[out.grain];
+  const double tx = top.x, ty = top.y - rule.depth;
+  best = 1e300;
+  for (std::size_t k = 0; k < p.grains.size(); ++k) {
+    const Grain& g = p.grains[k];
+    if (g.fixed || z[k] < rule.min_contacts) continue;
+    const double dx = periodic_dx(g.x - tx, p.width), dy = g.y - ty, d2 = dx * dx + dy * dy;
+    if (d2 < best) best = d2, out = {k, g.x};
+  }
+  return true;
 }
 
 std::vector<LoadPoint> choose_load_points(const Packing& p, int count, double offset, const LoadRule& rule,

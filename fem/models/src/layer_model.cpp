@@ -10,7 +10,10 @@ void BaseResponse::at_theta(double theta_deg, std::vector<double>& sigma_nn, std
   if (!(std::abs(theta_deg) < 90.0))
     throw std::invalid_argument("theta = " + std::to_string(theta_deg) + " deg is outside (-90, 90)");
   const double theta = theta_deg * 3.14159265358979323846 / 180.0;
-  const double c = std::cos(theta), s = std::sin(theta);
+  combined(std::cos(theta), std::sin(theta), sigma_nn, sigma_tn);
+}
+
+void BaseResponse::combined(double c, double s, std::vector<double>& sigma_nn, std::vector<double>& sigma_tn) const {
   sigma_nn.resize(t_over_h.size());
   sigma_tn.resize(t_over_h.size());
   for (std::size_t i = 0; i < t_over_h.size(); ++i) {

@@ -17,8 +17,17 @@ namespace granular {
 // folder without profiles.
 std::vector<std::string> expand_profile_paths(const std::vector<std::string>& arguments);
 
+// The unit load a profile is the response to, as its normal (into the layer)
+// and tangential (+t) components: (cos theta, sin theta) for a load at theta;
+// (1, 0) and (0, 1) for the parts R_n, R_t of a response (header load_part:
+// normal with theta_deg 0, tangential with theta_deg 90; dem-layer decompose).
+struct LoadComponents {
+  double normal = 1, tangential = 0;
+};
+
 // Sum rules of one input (fem/io/FORMATS.md): integral sigma_nn dt/h = cos(theta),
-// integral sigma_tn dt/h = sin(theta) (periodic trapezoid over the points).
+// integral sigma_tn dt/h = sin(theta) (periodic trapezoid over the points; the
+// load components for a part).
 // A window of the period does not sample the whole integral: not checked.
 struct SumRuleCheck {
   std::string name;
@@ -41,7 +50,7 @@ public:
   static ProfileSet load(const std::vector<std::string>& arguments);
   // Throws std::runtime_error (one line, naming the file) for mixed alpha or
   // preparation, a missing alpha_deg/theta_deg/width_over_h, theta outside
-  // (-90, 90), a t point outside the period [-W/2, W/2], or a kernel the
+  // (-90, 90) (a load_part other than normal at 0 or tangential at 90), a t point outside the period [-W/2, W/2], or a kernel the
   // header cannot define.  A point at +W/2 when -W/2 is also present (a
   // closed grid, linspace(-W/2, W/2, n)) is the same point: it is dropped,
   // with a notice.
@@ -53,6 +62,7 @@ public:
   double alpha_deg() const { return alpha_deg_; }
   const std::string& preparation() const { return preparation_; }
   double theta_deg(std::size_t i) const;
+  LoadComponents load(std::size_t i) const;
   LayerGeometry geometry(std::size_t i) const;  // width and load width of file i
   CoarseGrainingKernel kernel(std::size_t i) const;
   // Where file i's points sit on the period, and the model grid for them.

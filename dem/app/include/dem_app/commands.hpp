@@ -10,6 +10,7 @@
 //   micro     microstructure statistics of snapshots (CSV + PNG)
 //   modes     vibration modes of snapshots, D, Q, response decomposition
 //   fields    coarse-grained displacement and stress fields inside the layer, lowest modes
+//   decompose normal and tangential parts of an ensemble's responses -> two profile CSVs
 #pragma once
 
 namespace granular::dem {
@@ -22,5 +23,6 @@ int run_vtu_command(int argc, const char* const* argv);
 int run_micro_command(int argc, const char* const* argv);
 int run_modes_command(int argc, const char* const* argv);
 int run_fields_command(int argc, const char* const* argv);
+int run_decompose_command(int argc, const char* const* argv);
 
 }  // namespace granular::dem

@@ -42,12 +42,22 @@ struct RealizationRecord {
   double wall_seconds = 0;
 };
 void write_record(const std::string& path, const RealizationRecord& r);
-RealizationRecord read_record(const std::string& path);  // throws naming the file
+// What a record is read for: resuming needs the settings it was made with;
+// an analysis of the responses also takes records written before they carried
+// them (header `config`; the settings are then that line and `seed`).
+enum class RecordUse { resume, analysis };
+RealizationRecord read_record(const std::string& path, RecordUse use = RecordUse::resume);  // throws naming the file
+// Every record dir/realizations/r000123.txt, by index, for an analysis.
+std::vector<RealizationRecord> read_records(const std::string& dir);
 
 // All responses of one static packing (positions x theta).  offset: position of
 // the first load target along t (negative: half the spacing of the targets).
 // The record's h is layer_thickness(packing).
 RealizationRecord respond_packing(const Packing& packing, const ResponseSetup& setup, double offset);
+
+// The grid of an ensemble's profiles: the common width, h the mean thickness
+// of the static records (throws if there is none or the widths differ).
+ProfileGrid ensemble_grid(const std::vector<RealizationRecord>& records, double spacing);
 
 // The fem/io/FORMATS.md profiles, one per theta, from records (static ones only).
 // header_base supplies the keys common to all files (preparation, alpha, ...).

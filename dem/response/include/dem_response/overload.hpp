@@ -21,10 +21,14 @@ std::string method_name(ResponseMethod m);
 // The grain that carries the load near a target position t0.  Rule: among the
 // mobile grains whose centre lies within window of t0 (periodic) and whose top
 // is within surface_depth of the highest top in that window, those held by at
-// least min_contacts contacts; the one closest to t0.
+// least min_contacts contacts; the one closest to t0.  With depth > 0 the load
+// goes into the layer instead (how much of the response is the surface's): to
+// the mobile grain with at least min_contacts contacts whose centre is closest
+// to the point `depth` below the centre of that surface grain.
 struct LoadRule {
   double window = 3.0, surface_depth = 1.0;
   int min_contacts = 3;
+  double depth = 0;  // <d>
 };
 struct LoadPoint {
   std::size_t grain = 0;  // index into Packing::grains

@@ -15,6 +15,7 @@ void visit_fields(R& rule, V& v) {
   v.value("load_window", rule.window);
   v.value("load_surface_depth", rule.surface_depth);
   v.value("load_min_contacts", rule.min_contacts);
+  v.value("load_depth", rule.depth);
 }
 
 template <class R, class V, SettingsOf<R, ResponseOptions> = 0>

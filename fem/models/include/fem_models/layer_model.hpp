@@ -23,6 +23,8 @@ struct BaseResponse {
   std::vector<double> nn_tangential, tn_tangential;  // theta = 90: F0 = +t
 
   void at_theta(double theta_deg, std::vector<double>& sigma_nn, std::vector<double>& sigma_tn) const;
+  // normal * (theta = 0 response) + tangential * (theta = 90 response).
+  void combined(double normal, double tangential, std::vector<double>& sigma_nn, std::vector<double>& sigma_tn) const;
   // max |sigma_nn| of the theta = 0 response: the scale that profile errors are quoted in.
   double peak() const;
   // max over both responses and both components of |this - other| (same points).

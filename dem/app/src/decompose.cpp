@@ -1,0 +1,73 @@
+// dem-layer decompose ENSEMBLE --out DIR: the normal and tangential parts R_n,
+// R_t of an ensemble's responses (dem_response/load_parts.hpp), as two profile
+// CSVs (theta 0 and 90, header load_part) that orthofit fits like any other.
+#include "dem_app/commands.hpp"
+#include "dem_app/options.hpp"
+#include "dem_response/load_parts.hpp"
+
+#include "granular_io/command_line.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace granular::dem {
+
+namespace {
+
+// The header of one of the ensemble's profiles: the settings the parts share.
+Profile ensemble_profile(const std::string& dir) {
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename();
+    if (name.rfind("profile_theta", 0) == 0 && entry.path().extension() == ".csv") files.push_back(entry.path());
+  }
+  if (files.empty()) throw std::runtime_error("'" + dir + "' holds no profile_theta*.csv of an ensemble");
+  std::sort(files.begin(), files.end());
+  return read_profile(files.front());
+}
+
+int decompose_main(int argc, const char* const* argv) {
+  CommandLine cl("dem-layer decompose",
+                 "Normal and tangential parts of an ensemble's responses: sigma(theta) = cos(theta) R_n + sin(theta) R_t,\n"
+                 "split by least squares at each load point, averaged over load points and realizations\n"
+                 "(errors over realizations). Writes DIR/profile_theta+000.csv (R_n) and profile_theta+090.csv (R_t).");
+  std::vector<std::string> inputs;
+  std::string out;
+  LoadPartOptions o;
+  cl.positional("ENSEMBLE", "folder of dem-layer ensemble (realizations/ and profile_theta*.csv)", inputs);
+  cl.option("theta", "the theta to split, deg (default: every theta of the records)", o.theta_deg);
+  cl.option("out", "output folder", out);
+  if (!cl.parse(argc, argv)) return 0;
+  if (inputs.size() != 1) throw UsageError("decompose takes one ensemble folder");
+  if (out.empty()) throw UsageError("--out is required");
+  require_writable_output(out, "--out", true);
+  const std::string& dir = inputs[0];
+  if (!std::filesystem::is_directory(dir)) throw std::runtime_error("'" + dir + "' is not a folder");
+  Header base = ensemble_profile(dir).header;
+  o.kernel = base.get_or("cg_kernel", o.kernel);
+  o.w_over_d = base.number_or("w_over_d", o.w_over_d);
+  o.grid_spacing = base.number_or("grid_spacing_over_d", o.grid_spacing);
+  base.set("command", cl.invocation());
+  base.set("decomposed_from", dir);
+  const LoadParts parts = load_part_profiles(read_records(dir), o, base);
+  const auto files = write_profiles(out, {parts.normal, parts.tangential});
+  std::cout << "load points split: " << parts.load_points << " (" << parts.undetermined
+            << " without two accepted theta), theta used:";
+  for (double t : parts.theta_deg) std::cout << ' ' << format_double(t);
+  std::cout << "\nsuperposition residual (max |mean - cos R_n - sin R_t|, F0/h) per theta:";
+  for (double r : parts.superposition_residual) std::cout << ' ' << format_double(r);
+  std::cout << "\n";
+  for (const auto& f : files) std::cout << "wrote " << f << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int run_decompose_command(int argc, const char* const* argv) {
+  return run_main("dem-layer decompose", [&] { return decompose_main(argc, argv); });
+}
+
+}  // namespace granular::dem
