@@ -301,6 +301,7 @@ TEST_F(DemLayerCli, BadNumbersAreRefusedWithoutOutput) {
   expect_refused("critical --grains 60 --alpha 85:95:10 --out c.csv", 2, {"--alpha 95"});
   expect_refused("modes layer.snap --response 90 --out m", 2, {"--response"});
   expect_refused("respond layer.snap --theta abc --out r", 2, {"--theta"});
+  expect_refused("respond layer.snap --load-depth -1 --out r", 2, {"--load-depth"});
 }
 
 TEST_F(DemLayerCli, UnusableSnapshotsAreRefusedWithoutOutput) {
@@ -341,6 +342,7 @@ TEST_F(DemLayerCli, UnwritableOutputsAreRefusedBeforeAnyWork) {
   expect_refused("vtu layer.snap --out blocker/v.vtu", 2, {"--out", "blocker"});
   expect_refused("micro layer.snap --out blocker/m", 2, {"--out", "blocker"});
   expect_refused("modes layer.snap --out blocker/m", 2, {"--out", "blocker"});
+  expect_refused("decompose . --out blocker/d", 2, {"--out", "blocker"});
   expect_refused("respond layer.snap --out blocker", 2, {"--out", "blocker", "not a folder"});
   fs::remove(path("blocker"));
 }
