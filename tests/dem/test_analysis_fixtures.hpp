@@ -2,28 +2,16 @@
 #pragma once
 
 #include "dem_core/packing.hpp"
+#include "dem_test_support.hpp"
 
 namespace granular::dem::testing {
 
+// A uniform disc placed by position (id 0: the packings below number them).
 inline Grain disc(double x, double y, double radius = 0.5, bool fixed = false, double mass = 1.0) {
-  Grain g;
-  g.radius = radius;
-  g.mass = mass;
-  g.inertia = 0.5 * mass * radius * radius;
-  g.x = x;
-  g.y = y;
-  g.fixed = fixed;
-  return g;
+  return test_support::disc(0, radius, mass, x, y, fixed);
 }
 
-inline Contact contact(long i, long j, double fn = 0, double ft = 0) {
-  Contact c;
-  c.i = i;
-  c.j = j;
-  c.fn = fn;
-  c.ft = ft;
-  return c;
-}
+inline Contact contact(long i, long j, double fn = 0, double ft = 0) { return Contact{i, j, fn, ft}; }
 
 // The closed-form cases of dem/analysis/README.md: kn = 1, kt = 0.75, m = 1, R = 1/2,
 // touching discs (no overlap: lever arms R), in a box too wide for any image.

@@ -5,6 +5,7 @@
 #include "dem_core/engine.hpp"
 #include "dem_core/random.hpp"
 #include "dem_core/snapshot.hpp"
+#include "dem_test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,20 +16,12 @@
 #include <vector>
 
 using namespace granular::dem;
+using granular::dem::test_support::disc;
+using granular::dem::test_support::acceleration_along_t;
+using granular::dem::test_support::disc_on_tilted_base;
+using granular::dem::test_support::empty_box;
 
 namespace {
-
-Grain disc(std::int64_t id, double r, double m, double x, double y, bool fixed = false) {
-  Grain g;
-  g.id = id;
-  g.radius = r;
-  g.mass = m;
-  g.inertia = m * r * r / 2;
-  g.x = x;
-  g.y = y;
-  g.fixed = fixed;
-  return g;
-}
 
 ContactLaw rolling_law(double mu_r) {
   ContactLaw law;
@@ -53,28 +46,17 @@ struct Roll {
 Roll roll_on_incline(double alpha_deg, double mu_r, double T) {
   const ContactLaw law = rolling_law(mu_r);
   const double Rb = 1000, R = 0.5, a = alpha_deg * M_PI / 180;
-  Packing p;
-  p.law = law;
-  p.width = 6 * Rb + 10;
-  p.gravity = 1;
-  p.alpha_deg = alpha_deg;
   const double delta = std::cos(a) / law.kn, l = R - delta / 2, r_eff = R * Rb / (R + Rb);
-  p.grains = {disc(0, Rb, 1, 3 * Rb, -Rb, true), disc(1, R, 1, 3 * Rb, R - delta)};
+  Packing p = disc_on_tilted_base(law, alpha_deg, Rb, R, delta);
   Contact c;
   c.i = 0, c.j = 1;
   c.elongation = -std::sin(a) / law.kt();
   c.rolling = -l * std::sin(a) / (law.rolling_stiffness * law.kn * r_eff * r_eff);
   p.contacts = {c};
   Engine e(p, {default_time_step(law, 1.0)});
-  const long third = long(std::lround(T / 3 / e.dt()));
-  double x[3];
-  for (double& xk : x) {
-    e.run(third);
-    xk = e.packing().grains[1].x;
-  }
-  const double h = double(third) * e.dt();
+  const double acceleration = acceleration_along_t(e, 1, T);
   const Grain g = e.packing().grains[1];
-  return {g.x - 3 * Rb, (x[2] - 2 * x[1] + x[0]) / (h * h), g.omega};
+  return {g.x - 3 * Rb, acceleration, g.omega};
 }
 
 TEST(RollingResistance, DiscStaysBelowAndRollsAboveThePredictedIncline) {
@@ -120,10 +102,7 @@ struct Collision {
 // Head-on collision of two equal discs (m = 1, R = 1/2: m_eff = 1/2, R_eff = 1/4) at
 // relative speed v0; the overlap's start and end are interpolated within their steps.
 Collision collide(const ContactLaw& law, double v0, double dt) {
-  Packing p;
-  p.law = law;
-  p.width = 20;
-  p.gravity = 0;
+  Packing p = empty_box(20, 0, 0, law);
   p.grains = {disc(0, 0.5, 1, 5.0, 3), disc(1, 0.5, 1, 6.0 + 0.5 * v0 * dt, 3)};
   p.grains[0].vx = 0.5 * v0;
   p.grains[1].vx = -0.5 * v0;
@@ -206,10 +185,7 @@ TEST(TangentialDamping, TangentialOscillationDecaysAtThePredictedRate) {
   ContactLaw law;
   law.tangential_damping = 0.05;
   const double R = 0.5, m = 1, I = m * R * R / 2, F = 1, delta = F / law.kn, l = R - delta / 2;
-  Packing p;
-  p.law = law;
-  p.width = 20;
-  p.gravity = 0;
+  Packing p = empty_box(20, 0, 0, law);
   p.grains = {disc(0, R, m, 10, 0, true), disc(1, R, m, 10, 2 * R - delta)};
   p.grains[1].vx = 1e-3;
   p.grains[1].omega = l * m * p.grains[1].vx / I;
@@ -268,13 +244,10 @@ double total_energy(const Packing& q) {
 // more than the spring stores (d/dt (KE + kt xi^2 / 2) = xi^2 dkt/dt / 2).  The energy
 // minus W is conserved (W = 0 for the linear laws).
 double max_energy_error(const ContactLaw& law, double dt_fraction) {
-  Packing p;
-  p.law = law;
+  Packing p = empty_box(20, 1, 0, law);
   p.law.restitution = 1;
   p.law.mu = 10;
   p.law.rolling_friction = 10;
-  p.width = 20;
-  p.gravity = 1;
   const auto overlap = [&](double load, double r_eff) {
     return law.kind == LawKind::hertz_mindlin ? std::pow(load / (law.kn * std::sqrt(r_eff)), 2.0 / 3.0)
                                               : load / law.kn;
@@ -348,10 +321,7 @@ Contact oriented(const Packing& b, std::int64_t i, std::int64_t j) {
 Engine rolling_cluster(double skin) {
   ContactLaw law = rolling_law(0.05);
   law.rolling_damping = 0.1;
-  Packing p;
-  p.law = law;
-  p.width = 12;
-  p.gravity = 1;
+  Packing p = empty_box(12, 1, 0, law);
   for (int k = 0; k < 12; ++k) p.grains.push_back(disc(k, 0.5, 1, 0.5 + k, 0, true));
   Random rng(11);
   for (int k = 0; k < 14; ++k) {

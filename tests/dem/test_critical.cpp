@@ -5,16 +5,17 @@
 // alpha_c) is refused.
 #include "dem_response/critical.hpp"
 #include "dem_response/resume.hpp"
+#include "dem_test_support.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <unistd.h>
 
 using namespace granular;
 using namespace granular::dem;
+using granular::dem::test_support::difference_lines;
+using granular::dem::test_support::refusal;
+using granular::dem::test_support::slurp;
 
 namespace {
 
@@ -31,20 +32,7 @@ CriticalOptions small_scan(const std::string& dir, std::vector<double> alphas, i
   return o;
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << path;
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string fresh_dir(const std::string& name) {
-  const std::string d = "/tmp/test_dem_critical_" + std::to_string(::getpid()) + "_" + name;
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
+std::string fresh_dir(const std::string& name) { return granular::dem::test_support::fresh_dir("test_dem_critical", name, true); }
 
 }  // namespace
 
@@ -67,15 +55,9 @@ TEST(Critical, MoreAnglesAndRealizationsReuseTheFinishedOnesAndOtherSettingsAreR
 
   CriticalOptions budget = small_scan(cut, {5}, 2);
   budget.prepare.relax.max_steps = 1000;
-  try {
-    run_critical_scan(budget);
-    ADD_FAILURE() << "a rerun with another --budget was accepted";
-  } catch (const SettingsConflict& e) {
-    ASSERT_EQ(e.differences().size(), 1u);
-    EXPECT_EQ(e.differences()[0].key, "relax_budget_steps");
-    EXPECT_EQ(e.differences()[0].wanted, "1000");
-    EXPECT_EQ(e.differences()[0].found, "400000");
-  }
+  const auto refused = refusal([&] { run_critical_scan(budget); }, "a rerun with another --budget");
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(difference_lines(*refused), std::vector<std::string>{"relax_budget_steps: 1000, 400000"});
   EXPECT_FALSE(std::filesystem::exists(cut + "/scan.csv.work/alpha+5.000000_r00001.txt"));
 
   // A new angle before the old one, and a realization more: only the new ones run.

@@ -2,6 +2,7 @@
 #include "dem_core/contact_forces.hpp"
 #include "dem_core/engine.hpp"
 #include "dem_core/random.hpp"
+#include "dem_test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,29 +10,12 @@
 #include <cstdio>
 
 using namespace granular::dem;
+using granular::dem::test_support::disc;
+using granular::dem::test_support::acceleration_along_t;
+using granular::dem::test_support::disc_on_tilted_base;
+using granular::dem::test_support::empty_box;
 
 namespace {
-
-Grain disc(std::int64_t id, double r, double m, double x, double y, bool fixed = false) {
-  Grain g;
-  g.id = id;
-  g.radius = r;
-  g.mass = m;
-  g.inertia = m * r * r / 2;
-  g.x = x;
-  g.y = y;
-  g.fixed = fixed;
-  return g;
-}
-
-Packing empty_box(double width, double gravity, double alpha_deg, ContactLaw law) {
-  Packing p;
-  p.width = width;
-  p.gravity = gravity;
-  p.alpha_deg = alpha_deg;
-  p.law = law;
-  return p;
-}
 
 struct Collision {
   double restitution, duration;
@@ -197,19 +181,11 @@ Motion roll_down(double alpha_deg, double mu, double T) {
   law.kn = 1e4;
   law.mu = mu;
   const double Rb = 1000;
-  Packing p = empty_box(6 * Rb + 10, 1, alpha_deg, law);
   const double overlap = std::cos(alpha_deg * M_PI / 180) / law.kn;
-  p.grains = {disc(0, Rb, 1, 3 * Rb, -Rb, true), disc(1, 0.5, 1, 3 * Rb, 0.5 - overlap)};
-  Engine e(p, {default_time_step(law, 1.0)});
-  const long third = long(std::lround(T / 3 / e.dt()));
-  double x[3];
-  for (double& xk : x) {
-    e.run(third);
-    xk = e.packing().grains[1].x;
-  }
+  Engine e(disc_on_tilted_base(law, alpha_deg, Rb, 0.5, overlap), {default_time_step(law, 1.0)});
+  const double acceleration = acceleration_along_t(e, 1, T);
   const Grain g = e.packing().grains[1];
-  const double h = double(third) * e.dt();
-  return {(x[2] - 2 * x[1] + x[0]) / (h * h), g.vx + g.omega * 0.5};
+  return {acceleration, g.vx + g.omega * 0.5};
 }
 
 }  // namespace

@@ -6,16 +6,18 @@
 #include "dem_response/resume.hpp"
 #include "dem_core/random.hpp"
 #include "granular_io/atomic_file.hpp"
+#include "dem_test_support.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 using namespace granular;
 using namespace granular::dem;
+using granular::dem::test_support::difference_lines;
+using granular::dem::test_support::refusal;
+using granular::dem::test_support::slurp;
 
 namespace {
 
@@ -34,14 +36,6 @@ EnsembleOptions small_ensemble(const std::string& dir, int realizations, int thr
   return o;
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << path;
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // A record without its wall-clock time (the one thing two runs may not share).
 std::string record_text(const std::string& path) {
   std::istringstream in(slurp(path));
@@ -53,11 +47,7 @@ std::string record_text(const std::string& path) {
 
 std::filesystem::file_time_type mtime(const std::string& path) { return std::filesystem::last_write_time(path); }
 
-std::string fresh_dir(const std::string& name) {
-  const std::string d = "/tmp/test_dem_ens_" + std::to_string(::getpid()) + "_" + name;
-  std::filesystem::remove_all(d);
-  return d;
-}
+std::string fresh_dir(const std::string& name) { return granular::dem::test_support::fresh_dir("test_dem_ens", name, false); }
 
 }  // namespace
 
@@ -117,28 +107,19 @@ TEST(Ensemble, RerunWithAnotherResultSettingIsRefusedNamingItAndBothValues) {
   EnsembleOptions budget = first;
   budget.prepare.relax.max_steps = 200000;
   budget.realizations = 2;
-  try {
-    run_ensemble(budget);
-    ADD_FAILURE() << "a rerun with another --budget was accepted";
-  } catch (const SettingsConflict& e) {
-    ASSERT_EQ(e.differences().size(), 1u);
-    EXPECT_EQ(e.differences()[0].key, "relax_budget_steps");
-    EXPECT_EQ(e.differences()[0].wanted, "200000");
-    EXPECT_EQ(e.differences()[0].found, "400000");
-    EXPECT_EQ(std::string(e.what()), "relax_budget_steps differs from the finished realizations in " + dir +
-                                         " (this run 200000, finished 400000); use another --out");
-  }
+  const auto refused_budget = refusal([&] { run_ensemble(budget); }, "a rerun with another --budget");
+  ASSERT_TRUE(refused_budget);
+  EXPECT_EQ(difference_lines(*refused_budget), std::vector<std::string>{"relax_budget_steps: 200000, 400000"});
+  EXPECT_EQ(std::string(refused_budget->what()), "relax_budget_steps differs from the finished realizations in " +
+                                                     dir + " (this run 200000, finished 400000); use another --out");
   EnsembleOptions response = first;
   response.setup.response.prestress = true;
   response.setup.response.relax.rest.force = 1e-6;
-  try {
-    run_ensemble(response);
-    ADD_FAILURE() << "a rerun with other response settings was accepted";
-  } catch (const SettingsConflict& e) {
-    ASSERT_EQ(e.differences().size(), 2u);
-    EXPECT_EQ(e.differences()[0].key, "response_rest_force");
-    EXPECT_EQ(e.differences()[1].key, "prestress");
-  }
+  const auto refused_response = refusal([&] { run_ensemble(response); }, "a rerun with other response settings");
+  ASSERT_TRUE(refused_response);
+  ASSERT_EQ(refused_response->differences().size(), 2u);
+  EXPECT_EQ(refused_response->differences()[0].key, "response_rest_force");
+  EXPECT_EQ(refused_response->differences()[1].key, "prestress");
   // Refused before anything was computed or written.
   EXPECT_FALSE(std::filesystem::exists(dir + "/realizations/r000001.txt"));
   EXPECT_EQ(mtime(record), record_time);
