@@ -4,13 +4,11 @@
 
 #include "dem_response/critical.hpp"
 #include "dem_response/parallel.hpp"
-#include "dem_response/resume.hpp"
 #include "granular_io/command_line.hpp"
 #include "granular_io/profile.hpp"
 
 #include <cmath>
 #include <iostream>
-#include <stdexcept>
 #include <string>
 
 namespace granular::dem {
@@ -38,14 +36,8 @@ int critical_main(int argc, const char* const* argv) {
   require_writable_output(co.out_csv, "--out", false);
   co.command = cl.invocation();
   const MpiJobSession mpi;  // after the checks: bad input fails fast
-  ProgressReporter reporter(ProgressArgs::label("critical"), "preparations (angles x realizations)", progress.get());
-  co.progress = [&](int done, int resumed, int total) { reporter.update(done, total, resumed); };
-  CriticalScan scan;
-  try {
-    scan = run_critical_scan(co);
-  } catch (const SettingsConflict& e) {
-    throw std::runtime_error(e.message(option_for_setting));
-  }
+  const CriticalScan scan =
+      run_resumable("critical", "preparations (angles x realizations)", progress, co, run_critical_scan);
   const auto& pts = scan.points;
   if (mpi_rank() == 0) {
     if (scan.resumed > 0) std::cout << scan.resumed << " preparations resumed\n";

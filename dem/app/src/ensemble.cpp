@@ -4,11 +4,9 @@
 
 #include "dem_response/ensemble.hpp"
 #include "dem_response/parallel.hpp"
-#include "dem_response/resume.hpp"
 #include "granular_io/command_line.hpp"
 
 #include <iostream>
-#include <stdexcept>
 
 namespace granular::dem {
 
@@ -36,14 +34,7 @@ int ensemble_main(int argc, const char* const* argv) {
   require_writable_output(eo.out_dir, "--out", true);
   eo.command = cl.invocation();
   const MpiJobSession mpi;  // after the checks: bad input fails fast
-  ProgressReporter reporter(ProgressArgs::label("ensemble"), "realizations", progress.get());
-  eo.progress = [&](int done, int resumed, int total) { reporter.update(done, total, resumed); };
-  EnsembleSummary s;
-  try {
-    s = run_ensemble(eo);
-  } catch (const SettingsConflict& e) {
-    throw std::runtime_error(e.message(option_for_setting));
-  }
+  const EnsembleSummary s = run_resumable("ensemble", "realizations", progress, eo, run_ensemble);
   if (mpi_rank() == 0) {
     std::cout << "realizations: " << s.realizations << " (" << s.at_rest << " static, " << s.realizations - s.at_rest
               << " flowing, " << s.resumed << " resumed)\nresponses: " << s.responses << " accepted, " << s.discarded

@@ -8,9 +8,11 @@
 #include "dem_core/packing.hpp"
 #include "dem_core/preparation.hpp"
 #include "dem_response/ensemble.hpp"
+#include "dem_response/resume.hpp"
 #include "granular_io/command_line.hpp"
 #include "granular_io/progress.hpp"
 
+#include <stdexcept>
 #include <string>
 
 namespace granular::dem {
@@ -48,6 +50,22 @@ struct ProgressArgs {
   // This rank's label under MPI: "ensemble [rank 1]".
   static std::string label(const std::string& name);
 };
+
+// Runs a resumable job, job(options) (ensemble, critical scan), with its
+// counts (done, resumed, total) as progress lines of `unit` under this rank's
+// label, and a refused resume (SettingsConflict) as an error that names the
+// options that differ.
+template <class Options, class Job>
+auto run_resumable(const std::string& name, const std::string& unit, const ProgressArgs& progress, Options options,
+                   const Job& job) {
+  ProgressReporter reporter(ProgressArgs::label(name), unit, progress.get());
+  options.progress = [&](int done, int resumed, int total) { reporter.update(done, total, resumed); };
+  try {
+    return job(options);
+  } catch (const SettingsConflict& e) {
+    throw std::runtime_error(e.message(option_for_setting));
+  }
+}
 
 // A snapshot that the analyses and responses accept: read (errors name the
 // file and line) and in static equilibrium (status key; absent means static).
