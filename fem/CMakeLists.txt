@@ -1,5 +1,5 @@
 # granular_io: the shared contracts of fem/io/FORMATS.md (profile CSV, coarse-graining
-# kernel, atomic output, command line, progress lines).  No deal.II, no Eigen:
+# kernel, atomic output, CSV tables, command line, progress lines).  No deal.II, no Eigen:
 # the DEM links it.
 add_library(granular_io
   io/src/profile.cpp
@@ -9,7 +9,8 @@ add_library(granular_io
   io/src/atomic_file.cpp
   io/src/command_line.cpp
   io/src/plot.cpp
-  io/src/progress.cpp)
+  io/src/progress.cpp
+  io/src/table.cpp)
 target_include_directories(granular_io PUBLIC io/include)
 target_link_libraries(granular_io PUBLIC Threads::Threads)
 target_compile_definitions(granular_io PRIVATE

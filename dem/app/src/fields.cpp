@@ -9,12 +9,12 @@
 #include "dem_analysis/coarse_fields.hpp"
 #include "dem_analysis/linear_response.hpp"
 #include "dem_analysis/modes.hpp"
-#include "dem_analysis/table.hpp"
 #include "dem_core/preparation.hpp"
 #include "dem_response/overload.hpp"
 #include "granular_io/atomic_file.hpp"
 #include "granular_io/command_line.hpp"
 #include "granular_io/grid_vtu.hpp"
+#include "granular_io/table.hpp"
 
 #include <chrono>
 #include <cmath>

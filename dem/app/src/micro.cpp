@@ -4,12 +4,12 @@
 #include "dem_app/options.hpp"
 #include "dem_analysis/micro.hpp"
 #include "dem_core/snapshot.hpp"
-#include "dem_analysis/table.hpp"
 #include "statistics.hpp"
 
 #include "granular_io/atomic_file.hpp"
 #include "granular_io/command_line.hpp"
 #include "granular_io/plot.hpp"
+#include "granular_io/table.hpp"
 
 #include <algorithm>
 #include <array>

@@ -8,13 +8,13 @@
 #include "dem_analysis/linear_response.hpp"
 #include "dem_analysis/modes.hpp"
 #include "dem_core/snapshot.hpp"
-#include "dem_analysis/table.hpp"
 #include "dem_response/overload.hpp"
 
 #include "granular_io/atomic_file.hpp"
 #include "granular_io/command_line.hpp"
 #include "granular_io/plot.hpp"
 #include "granular_io/progress.hpp"
+#include "granular_io/table.hpp"
 
 #include <chrono>
 #include <fstream>

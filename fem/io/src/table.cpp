@@ -1,11 +1,11 @@
-#include "dem_analysis/table.hpp"
+#include "granular_io/table.hpp"
 
 #include "granular_io/atomic_file.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace granular::dem {
+namespace granular {
 
 Table::Table(Header header, std::vector<std::string> columns) : header_(std::move(header)), columns_(std::move(columns)) {}
 
@@ -43,4 +43,4 @@ void Table::write(const std::string& path) const {
   });
 }
 
-}  // namespace granular::dem
+}  // namespace granular

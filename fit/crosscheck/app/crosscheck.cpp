@@ -12,6 +12,7 @@
 #include "granular_io/command_line.hpp"
 #include "granular_io/grid_vtu.hpp"
 #include "granular_io/plot.hpp"
+#include "granular_io/table.hpp"
 
 #include <dirent.h>
 
@@ -199,18 +200,15 @@ int crosscheck_main(int argc, const char* const* argv) {
     Header ch = out_header;
     ch.set("theta_deg", theta);
     ch.set("units", "t, n: h; u: F0/kn (FE: its F0/E1 field times kn/E1); sigma: F0/h, granular sign");
-    write_file_atomically(s.out + stem + ".csv", [&](std::ostream& o) {
-      for (const auto& [key, v] : ch.entries()) o << "# " << key << ": " << v << '\n';
-      o << "t_over_h,n_over_h,in_region,dem_u_t,dem_u_n,fe_u_t,fe_u_n,dem_sigma_tt,dem_sigma_nn,dem_sigma_tn,"
-           "fe_sigma_tt,fe_sigma_nn,fe_sigma_tn\n";
-      for (std::size_t p = 0; p < grid.t.size(); ++p) {
-        o << format_double(grid.t[p]) << ',' << format_double(grid.n[p]) << ',' << (region[p] ? 1 : 0);
-        for (double v : {f.column("u_t")[p], f.column("u_n")[p], fe_ut[p], fe_un[p], (*dem_s[0])[p], (*dem_s[1])[p],
-                         (*dem_s[2])[p], c.tt[p], c.nn[p], c.tn[p]})
-          o << ',' << (std::isnan(v) ? std::string("nan") : format_double(v));
-        o << '\n';
-      }
-    });
+    Table side_by_side(ch, {"t_over_h", "n_over_h", "in_region", "dem_u_t", "dem_u_n", "fe_u_t", "fe_u_n",
+                            "dem_sigma_tt", "dem_sigma_nn", "dem_sigma_tn", "fe_sigma_tt", "fe_sigma_nn", "fe_sigma_tn"});
+    for (std::size_t p = 0; p < grid.t.size(); ++p) {
+      side_by_side.row().add(grid.t[p]).add(grid.n[p]).add(region[p] ? 1.0 : 0.0);
+      for (double v : {f.column("u_t")[p], f.column("u_n")[p], fe_ut[p], fe_un[p], (*dem_s[0])[p], (*dem_s[1])[p],
+                       (*dem_s[2])[p], c.tt[p], c.nn[p], c.tn[p]})
+        side_by_side.add(v);
+    }
+    side_by_side.write(s.out + stem + ".csv");
     const std::size_t nn = grid.t.size() / grid.nt;
     GridVtu vtu{grid.nt, nn, grid.t, grid.n, {}, {}};
     vtu.vectors = {{"dem_displacement", {f.column("u_t"), f.column("u_n")}}, {"fe_displacement", {fe_ut, fe_un}}};
@@ -284,33 +282,21 @@ int crosscheck_main(int argc, const char* const* argv) {
     out_header.set("continuum_density", rho);
   }
 
-  Header sh = out_header;
-  write_file_atomically(s.out + "/summary.csv", [&](std::ostream& o) {
-    for (const auto& [key, v] : sh.entries()) o << "# " << key << ": " << v << '\n';
-    o << "theta_deg,E1_over_kn_alone,displacement_residual_alone,cut_n_over_h,stress_l2,stress_l2_tt,stress_l2_nn,"
-         "stress_l2_tn\n";
-    for (const Row& r : rows)
-      o << format_double(r.theta) << ',' << format_double(r.e1) << ',' << format_double(r.residual) << ','
-        << format_double(r.cut) << ',' << format_double(r.l2) << ',' << format_double(r.l2_tt) << ','
-        << format_double(r.l2_nn) << ',' << format_double(r.l2_tn) << '\n';
-  });
-  write_file_atomically(s.out + "/cuts.csv", [&](std::ostream& o) {
-    for (const auto& [key, v] : sh.entries()) o << "# " << key << ": " << v << '\n';
-    o << "theta_deg,cut_n_over_h,t_over_h,dem_sigma_tt,dem_sigma_nn,dem_sigma_tn,fe_sigma_tt,fe_sigma_nn,fe_sigma_tn\n";
-    for (const auto& r : cut_rows) {
-      for (std::size_t c = 0; c < r.size(); ++c) o << (c ? "," : "") << r[c];
-      o << '\n';
-    }
-  });
-  if (with_modes)
-    write_file_atomically(s.out + "/modes_compare.csv", [&](std::ostream& o) {
-      for (const auto& [key, v] : sh.entries()) o << "# " << key << ": " << v << '\n';
-      o << "mode,dem_omega,fe_omega,ratio,best_fe_mode,best_overlap,fe_modes_near,captured_by_near_fe_modes\n";
-      for (const auto& r : mode_rows) {
-        for (std::size_t c = 0; c < r.size(); ++c) o << (c ? "," : "") << r[c];
-        o << '\n';
-      }
-    });
+  Table summary(out_header, {"theta_deg", "E1_over_kn_alone", "displacement_residual_alone", "cut_n_over_h",
+                             "stress_l2", "stress_l2_tt", "stress_l2_nn", "stress_l2_tn"});
+  for (const Row& r : rows)
+    summary.row().add(r.theta).add(r.e1).add(r.residual).add(r.cut).add(r.l2).add(r.l2_tt).add(r.l2_nn).add(r.l2_tn);
+  summary.write(s.out + "/summary.csv");
+  Table cuts(out_header, {"theta_deg", "cut_n_over_h", "t_over_h", "dem_sigma_tt", "dem_sigma_nn", "dem_sigma_tn",
+                          "fe_sigma_tt", "fe_sigma_nn", "fe_sigma_tn"});
+  for (const auto& r : cut_rows) cuts.add_row(r);
+  cuts.write(s.out + "/cuts.csv");
+  if (with_modes) {
+    Table modes(out_header, {"mode", "dem_omega", "fe_omega", "ratio", "best_fe_mode", "best_overlap", "fe_modes_near",
+                             "captured_by_near_fe_modes"});
+    for (const auto& r : mode_rows) modes.add_row(r);
+    modes.write(s.out + "/modes_compare.csv");
+  }
 
   std::printf("alpha %g: E1/kn = %.4f from %zu points of %zu responses (relative residual %.3f); FE %lu dofs, %.1f s\n",
               alpha, joint.E1_over_kn, joint.points, fields.size(), joint.relative_residual,

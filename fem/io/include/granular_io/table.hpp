@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace granular::dem {
+namespace granular {
 
 class Table {
 public:
@@ -27,4 +27,4 @@ private:
   std::vector<std::vector<std::string>> rows_;
 };
 
-}  // namespace granular::dem
+}  // namespace granular
