@@ -6,9 +6,6 @@
 #include "granular_io/command_line.hpp"
 #include "fit_core/fit_models.hpp"
 #include "fit_core/synthetic_profiles.hpp"
-#ifdef GRANULAR_FIT_WITH_FE
-#include "fem_fe/fe_layer.hpp"
-#endif
 
 #include <filesystem>
 #include <iostream>
@@ -16,10 +13,7 @@
 using namespace granular;
 
 int main(int argc, char** argv) {
-#ifdef GRANULAR_FIT_WITH_FE
-  MpiSession mpi(argc, argv);
-#endif
-  return run_main("make-synthetic-profiles", [&] {
+  return run_fit_program("make-synthetic-profiles", argc, argv, [&] {
     SyntheticProfileOptions o;
     std::string model = "spectral", out;
     std::vector<std::string> none;

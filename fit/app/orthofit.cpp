@@ -7,9 +7,6 @@
 #include "fit_core/fit_report.hpp"
 #include "fit_core/graded_report.hpp"
 #include "granular_io/plot.hpp"
-#ifdef GRANULAR_FIT_WITH_FE
-#include "fem_fe/fe_layer.hpp"
-#endif
 
 #include <algorithm>
 #include <cmath>
@@ -260,10 +257,7 @@ int fit_scan(const std::vector<std::string>& arguments, const Settings& s, const
 }  // namespace
 
 int main(int argc, char** argv) {
-#ifdef GRANULAR_FIT_WITH_FE
-  MpiSession mpi(argc, argv);
-#endif
-  return run_main("orthofit", [&] {
+  return run_fit_program("orthofit", argc, argv, [&] {
     Settings s;
     s.model = fe_model_available() ? "spectral+fem" : "spectral";
     std::vector<std::string> inputs;

@@ -36,29 +36,35 @@ void print(const char* label, const FitResult& r, const OrthotropicMaterial& tru
     std::printf("  spectral optimum: %s\n", r.surrogate_optimum.describe().c_str());
 }
 
+// Fits with these options (with a surrogate: search on it, then refine on misfit) and prints
+// the result with its CPU time.
+FitResult timed_fit(const char* label, const FitOptions& options, const OrthotropicMaterial& truth,
+                    ProfileMisfit& misfit, ProfileMisfit* surrogate = nullptr) {
+  const double cpu = cpu_seconds();
+  const FitResult r = surrogate ? OrthotropicFit(options).fit(misfit, *surrogate) : OrthotropicFit(options).fit(misfit);
+  print(label, r, truth, cpu_seconds() - cpu);
+  return r;
+}
+
+// One Levenberg-Marquardt search from the best of 16 screened materials: the
+// search that FE alone can afford (orthofit --model fem).
+FitOptions single_local_search(FitOptions options) {
+  options.local_search = FitOptions::LocalSearch::levenberg_marquardt;
+  options.n_starts = 1;
+  options.n_screen = 16;
+  return options;
+}
+
 #ifdef GRANULAR_FIT_WITH_FE
-// Profiles of a fixed grading (the synthetic data's generator).
-class FixedGrading : public LayerModel {
-public:
-  FixedGrading(const LayerGeometry& g, GradedMaterial grading) : fe_(g), grading_(std::move(grading)) {}
-  BaseResponse base_response(const OrthotropicMaterial&, const std::vector<double>& t) override {
-    return fe_.base_response(grading_, t);
-  }
-  std::string name() const override { return "fem"; }
-
-private:
-  FiniteElementLayer fe_;
-  GradedMaterial grading_;
-};
-
 // Homogeneous fit (spectral search + FE refinement), then the graded fit from
 // its optimum: what `orthofit --model graded` does.
 void bench_graded(SyntheticProfileOptions o, const FitOptions& options, const std::string& command) {
   const double delta = 0.12, stiffness = 0.4;
   LayerGeometry geometry;
   geometry.width_over_h = o.width_over_h;
-  FixedGrading generator(geometry, GradedMaterial::surface_layer(o.material, delta, stiffness));
-  const ProfileSet data(make_synthetic_profiles(generator, o, command), {"theta-60", "theta+0", "theta+60"});
+  FiniteElementLayer generator(geometry);
+  const GradedMaterial grading = GradedMaterial::surface_layer(o.material, delta, stiffness);
+  const ProfileSet data(make_synthetic_profiles(generator, grading, o, command), {"theta-60", "theta+0", "theta+60"});
   ProfileMisfit fem(data, layer_model_factory("fem")), spectral(data, layer_model_factory("spectral"));
   const double cpu = cpu_seconds();
   const FitResult h = OrthotropicFit(options).fit(fem, spectral);
@@ -78,10 +84,7 @@ void bench_graded(SyntheticProfileOptions o, const FitOptions& options, const st
 }  // namespace
 
 int main(int argc, char** argv) {
-#ifdef GRANULAR_FIT_WITH_FE
-  MpiSession mpi(argc, argv);
-#endif
-  return run_main("bench_fit", [&] {
+  return run_fit_program("bench_fit", argc, argv, [&] {
     bool skip_fe_only = false, skip_graded = false;
     SyntheticProfileOptions o;
     CommandLine cli("bench_fit", "Times the orthotropic fit of three synthetic theta profiles (-60, 0, 60 deg).");
@@ -101,23 +104,13 @@ int main(int argc, char** argv) {
     options.seed = o.seed;
     {
       ProfileMisfit spectral(data, layer_model_factory("spectral"));
-      double cpu = cpu_seconds();
-      const FitResult r = OrthotropicFit(options).fit(spectral);
-      print("spectral", r, o.material, cpu_seconds() - cpu);
-      FitOptions lm = options;
-      lm.local_search = FitOptions::LocalSearch::levenberg_marquardt;
-      lm.n_starts = 1;
-      lm.n_screen = 16;
+      timed_fit("spectral", options, o.material, spectral);
       ProfileMisfit spectral_lm(data, layer_model_factory("spectral"));
-      cpu = cpu_seconds();
-      const FitResult r_lm = OrthotropicFit(lm).fit(spectral_lm);
-      print("spectral (LM)", r_lm, o.material, cpu_seconds() - cpu);
+      timed_fit("spectral (LM)", single_local_search(options), o.material, spectral_lm);
     }
     if (fe_model_available()) {
       ProfileMisfit fem(data, layer_model_factory("fem")), spectral(data, layer_model_factory("spectral"));
-      double cpu = cpu_seconds();
-      const FitResult r = OrthotropicFit(options).fit(fem, spectral);
-      print("spectral+fem", r, o.material, cpu_seconds() - cpu);
+      const FitResult r = timed_fit("spectral+fem", options, o.material, fem, &spectral);
       std::printf("  of which fem: %zu evaluations, %.3f s in the model (the first one adapts the mesh)\n",
                   fem.evaluations(), fem.model_seconds());
       // Re-solves on the adapted mesh: the cost of one more FE evaluation.
@@ -127,14 +120,8 @@ int main(int argc, char** argv) {
       fem.chi2(nearby);
       std::printf("  one fem evaluation on the adapted mesh: %.3f s\n", fem.model_seconds() - before);
       if (!skip_fe_only) {
-        FitOptions fe_options = options;
-        fe_options.local_search = FitOptions::LocalSearch::levenberg_marquardt;
-        fe_options.n_starts = 1;
-        fe_options.n_screen = 16;
         ProfileMisfit fem_only(data, layer_model_factory("fem"));
-        cpu = cpu_seconds();
-        const FitResult r_fe = OrthotropicFit(fe_options).fit(fem_only);
-        print("fem only", r_fe, o.material, cpu_seconds() - cpu);
+        timed_fit("fem only", single_local_search(options), o.material, fem_only);
       }
 #ifdef GRANULAR_FIT_WITH_FE
       if (!skip_graded) bench_graded(o, options, cli.invocation());

@@ -1,6 +1,7 @@
 #include "fit_core/fit_models.hpp"
 
 #include "fem_models/spectral_layer.hpp"
+#include "granular_io/command_line.hpp"
 #ifdef GRANULAR_FIT_WITH_FE
 #include "fem_fe/fe_layer.hpp"
 #endif
@@ -32,6 +33,15 @@ LayerModelFactory layer_model_factory(const std::string& name) {
 #endif
   }
   throw std::invalid_argument("unknown model '" + name + "' (spectral or fem)");
+}
+
+int run_fit_program(const std::string& program, int argc, char** argv, const std::function<int()>& body) {
+#ifdef GRANULAR_FIT_WITH_FE
+  MpiSession mpi(argc, argv);
+#else
+  (void)argc, (void)argv;
+#endif
+  return run_main(program, body);
 }
 
 }  // namespace granular

@@ -3,6 +3,7 @@
 #include "granular_io/kernel.hpp"
 
 #include <cmath>
+#include <functional>
 #include <random>
 #include <stdexcept>
 
@@ -30,15 +31,19 @@ std::vector<double> synthetic_grid(const SyntheticProfileOptions& o) {
   return t;
 }
 
-std::vector<Profile> make_synthetic_profiles(LayerModel& model, const SyntheticProfileOptions& o,
-                                             const std::string& command) {
+namespace {
+
+// The profiles of the model's base response `solve(t)` on the synthetic grid.
+std::vector<Profile> synthetic_profiles_of(const std::function<BaseResponse(const std::vector<double>&)>& solve,
+                                           const std::string& source, const SyntheticProfileOptions& o,
+                                           const std::string& command) {
   validate(o);
   const std::vector<double> t = synthetic_grid(o);
   const std::size_t n = t.size();
   const double dt = o.width_over_h / double(n);
   Header header;
   header.set("kind", "stress-response-profile");
-  header.set("source", model.name());
+  header.set("source", source);
   header.set("synthetic", "true");
   header.set("preparation", o.preparation);
   header.set("alpha_deg", o.alpha_deg);
@@ -60,7 +65,7 @@ std::vector<Profile> make_synthetic_profiles(LayerModel& model, const SyntheticP
   const CoarseGrainingKernel kernel =
       o.cg_kernel == "none" ? CoarseGrainingKernel(CoarseGrainingKernel::Type::none, 0.0)
                             : CoarseGrainingKernel(CoarseGrainingKernel::parse_type(o.cg_kernel), o.w_over_d / o.h_over_d);
-  BaseResponse base = model.base_response(o.material, t);
+  BaseResponse base = solve(t);
   for (auto* curve : {&base.nn_normal, &base.tn_normal, &base.nn_tangential, &base.tn_tangential})
     *curve = kernel.smooth_periodic(*curve, dt);
 
@@ -111,6 +116,20 @@ std::vector<Profile> make_synthetic_profiles(LayerModel& model, const SyntheticP
     out.push_back(std::move(p));
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<Profile> make_synthetic_profiles(LayerModel& model, const SyntheticProfileOptions& o,
+                                             const std::string& command) {
+  return synthetic_profiles_of([&](const std::vector<double>& t) { return model.base_response(o.material, t); },
+                               model.name(), o, command);
+}
+
+std::vector<Profile> make_synthetic_profiles(GradedLayerModel& model, const GradedMaterial& grading,
+                                             const SyntheticProfileOptions& o, const std::string& command) {
+  return synthetic_profiles_of([&](const std::vector<double>& t) { return model.base_response(grading, t); },
+                               model.name(), o, command);
 }
 
 }  // namespace granular

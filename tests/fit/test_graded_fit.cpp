@@ -54,26 +54,12 @@ TEST(GradedFit, SpectralModelRefusesAGrading) {
 #ifdef GRANULAR_FIT_WITH_FE
 namespace {
 
-// A coarse FE layer (the test's model of record, fast), and one that always
-// solves a fixed grading (the synthetic data's generator).
+// A coarse FE layer: the test's model of record (fast), and the synthetic data's generator.
 FiniteElementOptions coarse() {
   FiniteElementOptions o;
   o.profile_tolerance = 3e-3;
   return o;
 }
-
-class FixedGrading : public LayerModel {
-public:
-  FixedGrading(const LayerGeometry& g, GradedMaterial grading) : fe_(g, coarse()), grading_(std::move(grading)) {}
-  BaseResponse base_response(const OrthotropicMaterial&, const std::vector<double>& t) override {
-    return fe_.base_response(grading_, t);
-  }
-  std::string name() const override { return "fem"; }
-
-private:
-  FiniteElementLayer fe_;
-  GradedMaterial grading_;
-};
 
 }  // namespace
 
@@ -94,8 +80,9 @@ TEST(GradedFit, RecoversASurfaceLayerFromTheHomogeneousOptimum) {
   o.theta_deg = {-60, 0, 60};
   LayerGeometry g;
   g.width_over_h = o.width_over_h;
-  FixedGrading generator(g, GradedMaterial::surface_layer(bulk, 0.15, 0.2));
-  const ProfileSet data(make_synthetic_profiles(generator, o, "test"), {"theta-60", "theta+0", "theta+60"});
+  FiniteElementLayer generator(g, coarse());
+  const ProfileSet data(make_synthetic_profiles(generator, GradedMaterial::surface_layer(bulk, 0.15, 0.2), o, "test"),
+                        {"theta-60", "theta+0", "theta+60"});
 
   const LayerModelFactory fem_factory = [](const LayerGeometry& geometry) -> std::unique_ptr<LayerModel> {
     return std::make_unique<FiniteElementLayer>(geometry, coarse());

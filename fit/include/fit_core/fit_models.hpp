@@ -5,6 +5,7 @@
 
 #include "fit_core/misfit.hpp"
 
+#include <functional>
 #include <string>
 
 namespace granular {
@@ -12,5 +13,10 @@ namespace granular {
 bool fe_model_available();
 // Throws std::invalid_argument for an unknown name, or "fem" without deal.II.
 LayerModelFactory layer_model_factory(const std::string& name);
+
+// main() of a program that may solve the FE model: the FE's MPI session (in
+// the deal.II build) for the whole run around run_main(program, body), which
+// turns an exception into one line on stderr and the exit code.
+int run_fit_program(const std::string& program, int argc, char** argv, const std::function<int()>& body);
 
 }  // namespace granular

@@ -4,6 +4,7 @@
 // response, smoothed by the same kernel).  Marked synthetic in the header.
 #pragma once
 
+#include "fem_models/graded_material.hpp"
 #include "fem_models/layer_model.hpp"
 #include "granular_io/profile.hpp"
 
@@ -36,5 +37,9 @@ std::vector<double> synthetic_grid(const SyntheticProfileOptions& options);
 // have been built for options.width_over_h.
 std::vector<Profile> make_synthetic_profiles(LayerModel& model, const SyntheticProfileOptions& options,
                                              const std::string& command);
+// The same for a layer graded in depth: the model solves `grading`
+// (options.material is only written in the headers, as the bulk's moduli).
+std::vector<Profile> make_synthetic_profiles(GradedLayerModel& model, const GradedMaterial& grading,
+                                             const SyntheticProfileOptions& options, const std::string& command);
 
 }  // namespace granular
