@@ -7,6 +7,7 @@
 #include "fit_core/fit_report.hpp"
 #include "fit_core/graded_report.hpp"
 #include "granular_io/plot.hpp"
+#include "granular_io/progress.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +16,7 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <memory>
 
 namespace fs = std::filesystem;
 using namespace granular;
@@ -90,7 +92,13 @@ FitOptions fit_options(const Settings& s) {
   options.n_starts = s.starts > 0 ? s.starts : (fe_only ? 1 : options.n_starts);
   options.n_screen = s.screen > 0 ? s.screen : (fe_only ? 16 : options.n_screen);
   options.n_screen = std::max(options.n_screen, options.n_starts);
-  if (!s.quiet) options.progress = [](const std::string& line) { std::cerr << "orthofit: " << line << "\n"; };
+  if (!s.quiet) {
+    // The search's stage lines, each with the time since this fit began.
+    const auto clock = std::make_shared<ProgressReporter>("orthofit");
+    options.progress = [clock](const std::string& line) {
+      clock->say(line + ", elapsed " + format_duration(clock->elapsed()));
+    };
+  }
   return options;
 }
 
@@ -220,10 +228,14 @@ int fit_scan(const std::vector<std::string>& arguments, const Settings& s, const
   std::vector<ProfileSet> sets;  // every subfolder is checked before the first fit
   for (const auto& folder : folders) sets.push_back(ProfileSet::load({folder.string()}));
   std::vector<Outcome> outcomes;
+  ProgressOptions quiet;
+  quiet.quiet = s.quiet;
+  ProgressReporter scanned("orthofit --scan", "folders", quiet);
   for (std::size_t i = 0; i < folders.size(); ++i) {
     std::cout << "== " << folders[i].string() << "\n";
     outcomes.push_back(fit_one(sets[i], s, command));
     print_table(std::cout, outcomes.back().run);
+    scanned.update(long(i + 1), long(folders.size()));
   }
   std::vector<FitRun> runs;
   for (std::size_t i = 0; i < folders.size(); ++i) {

@@ -16,10 +16,7 @@
 #include <vector>
 
 using namespace granular::dem;
-using granular::dem::test_support::disc;
-using granular::dem::test_support::acceleration_along_t;
-using granular::dem::test_support::disc_on_tilted_base;
-using granular::dem::test_support::empty_box;
+using namespace granular::dem::test_support;
 
 namespace {
 

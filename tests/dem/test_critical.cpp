@@ -13,9 +13,7 @@
 
 using namespace granular;
 using namespace granular::dem;
-using granular::dem::test_support::difference_lines;
-using granular::dem::test_support::refusal;
-using granular::dem::test_support::slurp;
+using namespace granular::dem::test_support;
 
 namespace {
 
@@ -32,7 +30,7 @@ CriticalOptions small_scan(const std::string& dir, std::vector<double> alphas, i
   return o;
 }
 
-std::string fresh_dir(const std::string& name) { return granular::dem::test_support::fresh_dir("test_dem_critical", name, true); }
+std::string fresh_dir(const std::string& name) { return test_support::fresh_dir("test_dem_critical", name, true); }
 
 }  // namespace
 

@@ -15,9 +15,7 @@
 
 using namespace granular;
 using namespace granular::dem;
-using granular::dem::test_support::difference_lines;
-using granular::dem::test_support::refusal;
-using granular::dem::test_support::slurp;
+using namespace granular::dem::test_support;
 
 namespace {
 
@@ -47,7 +45,7 @@ std::string record_text(const std::string& path) {
 
 std::filesystem::file_time_type mtime(const std::string& path) { return std::filesystem::last_write_time(path); }
 
-std::string fresh_dir(const std::string& name) { return granular::dem::test_support::fresh_dir("test_dem_ens", name, false); }
+std::string fresh_dir(const std::string& name) { return test_support::fresh_dir("test_dem_ens", name, false); }
 
 }  // namespace
 

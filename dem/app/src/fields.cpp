@@ -14,6 +14,7 @@
 #include "granular_io/atomic_file.hpp"
 #include "granular_io/command_line.hpp"
 #include "granular_io/grid_vtu.hpp"
+#include "granular_io/progress.hpp"
 #include "granular_io/table.hpp"
 
 #include <chrono>
@@ -98,6 +99,8 @@ int fields_main(int argc, const char* const* argv) {
   cl.option("at", "load target along t, <d> (default: width / 2); the loaded grain is chosen as by respond", s.at);
   cl.option("modes", "also the K lowest vibration modes and their fields (0: none)", s.modes);
   cl.option("out", "output folder", out);
+  ProgressArgs progress;
+  progress.declare(cl);
   if (!cl.parse(argc, argv)) return 0;
   if (inputs.size() != 1) throw UsageError("fields takes one snapshot");
   if (out.empty()) throw UsageError("--out DIR is required");
@@ -144,7 +147,9 @@ int fields_main(int argc, const char* const* argv) {
   base.set("units", "t, n: h; u: F0/kn; sigma: F0/h; density: <m>/<d>^2");
 
   make_directories(out);
-  for (double theta : s.theta_deg) {
+  ProgressReporter responses("fields", "responses", progress.get());
+  for (std::size_t done = 0; done < s.theta_deg.size(); ++done) {
+    const double theta = s.theta_deg[done];
     const auto start = std::chrono::steady_clock::now();
     const double th = theta * pi / 180;
     const LinearResponse r = linear_response(p, load.grain, s.F0 * std::sin(th), -s.F0 * std::cos(th));
@@ -174,12 +179,17 @@ int fields_main(int argc, const char* const* argv) {
     std::printf("theta %g: loaded grain %lld at t = %.3f d, %.2f s; wrote %s.csv, .vtu\n", theta,
                 static_cast<long long>(loaded.id), loaded.x,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), stem.c_str());
+    responses.update(long(done + 1), long(s.theta_deg.size()));
   }
 
   if (s.modes > 0) {
     const auto start = std::chrono::steady_clock::now();
     const ModeProblem problem(p, false);
-    const Modes modes = lowest_modes(problem, s.modes);
+    const Modes modes = [&] {
+      const ProgressHeartbeat beat("fields: lowest " + std::to_string(s.modes) + " modes by shift-invert",
+                                   progress.get());
+      return lowest_modes(problem, s.modes);
+    }();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     Header hd = base;
     hd.set("kind", "vibration-modes");
@@ -195,6 +205,7 @@ int fields_main(int argc, const char* const* argv) {
     std::vector<std::string> columns{"t_over_h", "n_over_h"};
     GridVtu vtu{grid.nt, grid.nn, where.t, where.n, {}, {}};
     std::vector<std::vector<double>> values;
+    ProgressReporter mode_fields("fields: mode fields", "modes", progress.get());
     for (Eigen::Index k = 0; k < omega.size(); ++k) {
       std::vector<double> ux(p.grains.size(), 0.0), uy(p.grains.size(), 0.0);
       for (std::size_t g = 0; g < p.grains.size(); ++g)
@@ -210,6 +221,7 @@ int fields_main(int argc, const char* const* argv) {
       vtu.vectors.push_back({std::string("mode_") + name, {f.u_t, f.u_n}});
       values.push_back(std::move(f.u_t));
       values.push_back(std::move(f.u_n));
+      mode_fields.update(long(k + 1), long(omega.size()));
     }
     Table fields(hd, columns);
     for (std::size_t k = 0; k < grid.size(); ++k) {

@@ -277,9 +277,10 @@ int modes_main(int argc, const char* const* argv) {
   std::vector<Packing> packings;
   for (const std::string& f : files) packings.push_back(read_static_snapshot(f));
   make_directories(out);
-  ProgressReporter scan("modes", "", s.progress);
+  ProgressReporter scan("modes", "snapshots", s.progress);
   Table summary(h, columns);
   std::vector<std::string> dirs;
+  long kept = 0;
   for (std::size_t k = 0; k < files.size(); ++k) {
     const std::string dir = files.size() == 1 ? out : out + "/" + stem(files[k]);
     dirs.push_back(dir);
@@ -289,6 +290,7 @@ int modes_main(int argc, const char* const* argv) {
     if (const auto cells = finished_row(dir + "/summary.csv", cl.invocation()); cells && cells->size() == columns.size()) {
       scan.say(count + ": done before, kept");
       summary.add_row(*cells);
+      scan.update(long(k + 1), long(files.size()), ++kept);
       continue;
     }
     scan.say(count);
@@ -306,6 +308,7 @@ int modes_main(int argc, const char* const* argv) {
     if (r.loaded_id >= 0)
       done << "; response on " << r.vector_modes << " modes (" << format_duration(r.response_seconds)
            << ", sum c^2 = " << r.captured << "), n70 = " << r.n70 << ", omega70 = " << r.omega70;
+    scan.update(long(k + 1), long(files.size()), kept);
     scan.say(done.str());
     Table one(h, columns);
     one.row().add(r.file).add(r.preparation).add(r.alpha_deg).add(double(r.dofs)).add(double(r.modes));

@@ -43,6 +43,7 @@
 
 #include "granular_io/atomic_file.hpp"
 #include "granular_io/profile.hpp"  // format_double
+#include "granular_io/progress.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -204,8 +205,11 @@ struct FiniteElementLayer::Impl {
   }
 
   bool root() const { return Utilities::MPI::this_mpi_process(comm) == 0; }
-  void progress(const std::string& line) const {
-    if (options.verbose && root()) std::cerr << "fem: " << line << std::endl;
+  // verbose: progress lines of the adaptive loop on stderr, on rank 0.
+  ProgressOptions progress_options() const {
+    ProgressOptions o;
+    o.quiet = !(options.verbose && root());
+    return o;
   }
 
   // ------------------------------------------------------------ mesh
@@ -631,6 +635,7 @@ struct FiniteElementLayer::Impl {
   }
 
   void adapt(const GradedMaterial& m) {
+    ProgressReporter progress("fem", "", progress_options());
     build_coarse_mesh();
     setup();
     solve(m);
@@ -648,13 +653,13 @@ struct FiniteElementLayer::Impl {
         }
       stats.cycles = cycle;
       char line[160];
-      std::snprintf(line, sizeof line, "cycle %u: %lu dofs, base profile change %.2e of the peak", cycle,
-                    stats.n_dofs, change / peak);
-      progress(line);
+      std::snprintf(line, sizeof line, "cycle %u (at most %u): %lu dofs, base profile change %.2e of the peak", cycle,
+                    options.max_adaptive_cycles, stats.n_dofs, change / peak);
+      progress.say(line + (", elapsed " + format_duration(progress.elapsed())));
       previous = std::move(current);
       if (change < options.profile_tolerance * peak) return;
     }
-    progress("adaptive cycles exhausted before the base profile converged to the tolerance");
+    progress.say("adaptive cycles exhausted before the base profile converged to the tolerance");
   }
 
   DoFHandler<2>::active_cell_iterator locate(double t, double n) const {

@@ -12,6 +12,7 @@
 #include "granular_io/command_line.hpp"
 #include "granular_io/grid_vtu.hpp"
 #include "granular_io/plot.hpp"
+#include "granular_io/progress.hpp"
 #include "granular_io/table.hpp"
 
 #include <dirent.h>
@@ -61,7 +62,7 @@ struct Settings {
   std::vector<double> cuts{0.25, 0.5, 0.75};
   int modes = 10, refinements = 1, points = 5;
   double window = 0.15;
-  bool no_plot = false;
+  bool no_plot = false, quiet = false;
 };
 
 int crosscheck_main(int argc, const char* const* argv) {
@@ -87,6 +88,7 @@ int crosscheck_main(int argc, const char* const* argv) {
   cl.option("mode-window", "shapes: FE modes within this relative frequency of a DEM mode form its span", s.window);
   cl.option("points", "Gauss points per direction per FE cell for the smoothing", s.points);
   cl.flag("no-plot", "do not draw crosscheck.png", s.no_plot);
+  cl.flag("quiet", "no progress lines on stderr", s.quiet);
   if (!cl.parse(argc, argv)) return 0;
   if (inputs.size() != 1) throw UsageError("crosscheck takes one FIELDS_DIR");
   if (s.fit.empty()) throw UsageError("--fit FILE is required");
@@ -123,12 +125,20 @@ int crosscheck_main(int argc, const char* const* argv) {
   }
 
   // FE responses on the mesh adapted to this material, smoothed on the DEM grid.
+  ProgressOptions progress;
+  progress.quiet = s.quiet;
   const auto start = std::chrono::steady_clock::now();
   FiniteElementLayer fe(LayerGeometry{width, 0.0});
-  fe.base_response(material, {0.0});
+  {
+    const ProgressHeartbeat beat("crosscheck: FE layer, mesh adapted to the fitted material", progress);
+    fe.base_response(material, {0.0});
+  }
   std::vector<SmoothedFields> continuum;
-  for (const auto& f : fields)
+  ProgressReporter smoothed("crosscheck: FE fields on the DEM grid", "responses", progress);
+  for (const auto& f : fields) {
     continuum.push_back(smooth_samples(fe.field_samples(f.header.number("theta_deg"), unsigned(s.points)), grid, kernel));
+    smoothed.update(long(continuum.size()), long(fields.size()));
+  }
   const double fe_seconds = seconds_since(start);
 
   // 1. E1/kn from the displacements, all theta together and each alone.
@@ -233,16 +243,21 @@ int crosscheck_main(int argc, const char* const* argv) {
     // Twice as many FE modes as compared: a DEM mode's shape may sit in a
     // continuum mode of another rank (the orders differ where modes are close).
     const int fe_count = 2 * s.modes;
-    const std::vector<double> omega_hat = layer_modes.solve(material, unsigned(fe_count));
+    const std::vector<double> omega_hat = [&] {
+      const ProgressHeartbeat beat("crosscheck: lowest " + std::to_string(fe_count) + " FE modes", progress);
+      return layer_modes.solve(material, unsigned(fe_count));
+    }();
     fe_mode_seconds = seconds_since(t0);
     fe_mode_dofs = layer_modes.statistics().n_dofs;
     // Shapes: both on the DEM grid, compared inside the layer where the DEM has grains.
     GridPoints mgrid{dem_mode_fields.column("t_over_h"), dem_mode_fields.column("n_over_h"), grid.nt};
     std::vector<std::vector<double>> fe_t, fe_n;
+    ProgressReporter shapes("crosscheck: FE mode shapes on the DEM grid", "modes", progress);
     for (int k = 0; k < fe_count; ++k) {
       const SmoothedFields m = smooth_samples(layer_modes.shape_samples(unsigned(k), unsigned(s.points)), mgrid, kernel);
       fe_t.push_back(m.u_t);
       fe_n.push_back(m.u_n);
+      shapes.update(k + 1, fe_count);
     }
     std::vector<bool> inside(mgrid.t.size());
     for (std::size_t p = 0; p < inside.size(); ++p) inside[p] = mgrid.n[p] <= 1.0 && std::isfinite(fe_t[0][p]);
