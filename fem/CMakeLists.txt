@@ -1,5 +1,5 @@
 # granular_io: the shared contracts of fem/io/FORMATS.md (profile CSV, coarse-graining
-# kernel, atomic output, command line, progress lines).  No deal.II, no Eigen:
+# kernel, atomic output, CSV tables, command line, progress lines).  No deal.II, no Eigen:
 # the DEM links it.
 add_library(granular_io
   io/src/profile.cpp
@@ -10,7 +10,8 @@ add_library(granular_io
   io/src/command_line.cpp
   io/src/plot.cpp
   io/src/progress.cpp
-  io/src/header_lines.cpp)
+  io/src/header_lines.cpp
+  io/src/table.cpp)
 target_include_directories(granular_io PUBLIC io/include)
 # The version every output header names: git describe of the source tree, at configure time.
 execute_process(COMMAND git describe --always --dirty --tags

@@ -7,9 +7,7 @@
 #include "fit_core/fit_report.hpp"
 #include "fit_core/graded_report.hpp"
 #include "granular_io/plot.hpp"
-#ifdef GRANULAR_FIT_WITH_FE
-#include "fem_fe/fe_layer.hpp"
-#endif
+#include "granular_io/progress.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -18,6 +16,7 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <memory>
 
 namespace fs = std::filesystem;
 using namespace granular;
@@ -93,7 +92,13 @@ FitOptions fit_options(const Settings& s) {
   options.n_starts = s.starts > 0 ? s.starts : (fe_only ? 1 : options.n_starts);
   options.n_screen = s.screen > 0 ? s.screen : (fe_only ? 16 : options.n_screen);
   options.n_screen = std::max(options.n_screen, options.n_starts);
-  if (!s.quiet) options.progress = [](const std::string& line) { std::cerr << "orthofit: " << line << "\n"; };
+  if (!s.quiet) {
+    // The search's stage lines, each with the time since this fit began.
+    const auto clock = std::make_shared<ProgressReporter>("orthofit");
+    options.progress = [clock](const std::string& line) {
+      clock->say(line + ", elapsed " + format_duration(clock->elapsed()));
+    };
+  }
   return options;
 }
 
@@ -223,10 +228,14 @@ int fit_scan(const std::vector<std::string>& arguments, const Settings& s, const
   std::vector<ProfileSet> sets;  // every subfolder is checked before the first fit
   for (const auto& folder : folders) sets.push_back(ProfileSet::load({folder.string()}));
   std::vector<Outcome> outcomes;
+  ProgressOptions quiet;
+  quiet.quiet = s.quiet;
+  ProgressReporter scanned("orthofit --scan", "folders", quiet);
   for (std::size_t i = 0; i < folders.size(); ++i) {
     std::cout << "== " << folders[i].string() << "\n";
     outcomes.push_back(fit_one(sets[i], s, command));
     print_table(std::cout, outcomes.back().run);
+    scanned.update(long(i + 1), long(folders.size()));
   }
   std::vector<FitRun> runs;
   for (std::size_t i = 0; i < folders.size(); ++i) {
@@ -260,10 +269,7 @@ int fit_scan(const std::vector<std::string>& arguments, const Settings& s, const
 }  // namespace
 
 int main(int argc, char** argv) {
-#ifdef GRANULAR_FIT_WITH_FE
-  MpiSession mpi(argc, argv);
-#endif
-  return run_main("orthofit", [&] {
+  return run_fit_program("orthofit", argc, argv, [&] {
     Settings s;
     s.model = fe_model_available() ? "spectral+fem" : "spectral";
     std::vector<std::string> inputs;

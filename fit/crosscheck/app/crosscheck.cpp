@@ -12,6 +12,8 @@
 #include "granular_io/command_line.hpp"
 #include "granular_io/grid_vtu.hpp"
 #include "granular_io/plot.hpp"
+#include "granular_io/progress.hpp"
+#include "granular_io/table.hpp"
 
 #include <dirent.h>
 
@@ -60,7 +62,7 @@ struct Settings {
   std::vector<double> cuts{0.25, 0.5, 0.75};
   int modes = 10, refinements = 1, points = 5;
   double window = 0.15;
-  bool no_plot = false;
+  bool no_plot = false, quiet = false;
 };
 
 int crosscheck_main(int argc, const char* const* argv) {
@@ -86,6 +88,7 @@ int crosscheck_main(int argc, const char* const* argv) {
   cl.option("mode-window", "shapes: FE modes within this relative frequency of a DEM mode form its span", s.window);
   cl.option("points", "Gauss points per direction per FE cell for the smoothing", s.points);
   cl.flag("no-plot", "do not draw crosscheck.png", s.no_plot);
+  cl.flag("quiet", "no progress lines on stderr", s.quiet);
   if (!cl.parse(argc, argv)) return 0;
   if (inputs.size() != 1) throw UsageError("crosscheck takes one FIELDS_DIR");
   if (s.fit.empty()) throw UsageError("--fit FILE is required");
@@ -122,12 +125,20 @@ int crosscheck_main(int argc, const char* const* argv) {
   }
 
   // FE responses on the mesh adapted to this material, smoothed on the DEM grid.
+  ProgressOptions progress;
+  progress.quiet = s.quiet;
   const auto start = std::chrono::steady_clock::now();
   FiniteElementLayer fe(LayerGeometry{width, 0.0});
-  fe.base_response(material, {0.0});
+  {
+    const ProgressHeartbeat beat("crosscheck: FE layer, mesh adapted to the fitted material", progress);
+    fe.base_response(material, {0.0});
+  }
   std::vector<SmoothedFields> continuum;
-  for (const auto& f : fields)
+  ProgressReporter smoothed("crosscheck: FE fields on the DEM grid", "responses", progress);
+  for (const auto& f : fields) {
     continuum.push_back(smooth_samples(fe.field_samples(f.header.number("theta_deg"), unsigned(s.points)), grid, kernel));
+    smoothed.update(long(continuum.size()), long(fields.size()));
+  }
   const double fe_seconds = seconds_since(start);
 
   // 1. E1/kn from the displacements, all theta together and each alone.
@@ -199,18 +210,15 @@ int crosscheck_main(int argc, const char* const* argv) {
     Header ch = out_header;
     ch.set("theta_deg", theta);
     ch.set("units", "t, n: h; u: F0/kn (FE: its F0/E1 field times kn/E1); sigma: F0/h, granular sign");
-    write_file_atomically(s.out + stem + ".csv", [&](std::ostream& o) {
-      for (const auto& [key, v] : ch.entries()) o << "# " << key << ": " << v << '\n';
-      o << "t_over_h,n_over_h,in_region,dem_u_t,dem_u_n,fe_u_t,fe_u_n,dem_sigma_tt,dem_sigma_nn,dem_sigma_tn,"
-           "fe_sigma_tt,fe_sigma_nn,fe_sigma_tn\n";
-      for (std::size_t p = 0; p < grid.t.size(); ++p) {
-        o << format_double(grid.t[p]) << ',' << format_double(grid.n[p]) << ',' << (region[p] ? 1 : 0);
-        for (double v : {f.column("u_t")[p], f.column("u_n")[p], fe_ut[p], fe_un[p], (*dem_s[0])[p], (*dem_s[1])[p],
-                         (*dem_s[2])[p], c.tt[p], c.nn[p], c.tn[p]})
-          o << ',' << (std::isnan(v) ? std::string("nan") : format_double(v));
-        o << '\n';
-      }
-    });
+    Table side_by_side(ch, {"t_over_h", "n_over_h", "in_region", "dem_u_t", "dem_u_n", "fe_u_t", "fe_u_n",
+                            "dem_sigma_tt", "dem_sigma_nn", "dem_sigma_tn", "fe_sigma_tt", "fe_sigma_nn", "fe_sigma_tn"});
+    for (std::size_t p = 0; p < grid.t.size(); ++p) {
+      side_by_side.row().add(grid.t[p]).add(grid.n[p]).add(region[p] ? 1.0 : 0.0);
+      for (double v : {f.column("u_t")[p], f.column("u_n")[p], fe_ut[p], fe_un[p], (*dem_s[0])[p], (*dem_s[1])[p],
+                       (*dem_s[2])[p], c.tt[p], c.nn[p], c.tn[p]})
+        side_by_side.add(v);
+    }
+    side_by_side.write(s.out + stem + ".csv");
     const std::size_t nn = grid.t.size() / grid.nt;
     GridVtu vtu{grid.nt, nn, grid.t, grid.n, {}, {}};
     vtu.vectors = {{"dem_displacement", {f.column("u_t"), f.column("u_n")}}, {"fe_displacement", {fe_ut, fe_un}}};
@@ -235,16 +243,21 @@ int crosscheck_main(int argc, const char* const* argv) {
     // Twice as many FE modes as compared: a DEM mode's shape may sit in a
     // continuum mode of another rank (the orders differ where modes are close).
     const int fe_count = 2 * s.modes;
-    const std::vector<double> omega_hat = layer_modes.solve(material, unsigned(fe_count));
+    const std::vector<double> omega_hat = [&] {
+      const ProgressHeartbeat beat("crosscheck: lowest " + std::to_string(fe_count) + " FE modes", progress);
+      return layer_modes.solve(material, unsigned(fe_count));
+    }();
     fe_mode_seconds = seconds_since(t0);
     fe_mode_dofs = layer_modes.statistics().n_dofs;
     // Shapes: both on the DEM grid, compared inside the layer where the DEM has grains.
     GridPoints mgrid{dem_mode_fields.column("t_over_h"), dem_mode_fields.column("n_over_h"), grid.nt};
     std::vector<std::vector<double>> fe_t, fe_n;
+    ProgressReporter shapes("crosscheck: FE mode shapes on the DEM grid", "modes", progress);
     for (int k = 0; k < fe_count; ++k) {
       const SmoothedFields m = smooth_samples(layer_modes.shape_samples(unsigned(k), unsigned(s.points)), mgrid, kernel);
       fe_t.push_back(m.u_t);
       fe_n.push_back(m.u_n);
+      shapes.update(k + 1, fe_count);
     }
     std::vector<bool> inside(mgrid.t.size());
     for (std::size_t p = 0; p < inside.size(); ++p) inside[p] = mgrid.n[p] <= 1.0 && std::isfinite(fe_t[0][p]);
@@ -284,33 +297,21 @@ int crosscheck_main(int argc, const char* const* argv) {
     out_header.set("continuum_density", rho);
   }
 
-  Header sh = out_header;
-  write_file_atomically(s.out + "/summary.csv", [&](std::ostream& o) {
-    for (const auto& [key, v] : sh.entries()) o << "# " << key << ": " << v << '\n';
-    o << "theta_deg,E1_over_kn_alone,displacement_residual_alone,cut_n_over_h,stress_l2,stress_l2_tt,stress_l2_nn,"
-         "stress_l2_tn\n";
-    for (const Row& r : rows)
-      o << format_double(r.theta) << ',' << format_double(r.e1) << ',' << format_double(r.residual) << ','
-        << format_double(r.cut) << ',' << format_double(r.l2) << ',' << format_double(r.l2_tt) << ','
-        << format_double(r.l2_nn) << ',' << format_double(r.l2_tn) << '\n';
-  });
-  write_file_atomically(s.out + "/cuts.csv", [&](std::ostream& o) {
-    for (const auto& [key, v] : sh.entries()) o << "# " << key << ": " << v << '\n';
-    o << "theta_deg,cut_n_over_h,t_over_h,dem_sigma_tt,dem_sigma_nn,dem_sigma_tn,fe_sigma_tt,fe_sigma_nn,fe_sigma_tn\n";
-    for (const auto& r : cut_rows) {
-      for (std::size_t c = 0; c < r.size(); ++c) o << (c ? "," : "") << r[c];
-      o << '\n';
-    }
-  });
-  if (with_modes)
-    write_file_atomically(s.out + "/modes_compare.csv", [&](std::ostream& o) {
-      for (const auto& [key, v] : sh.entries()) o << "# " << key << ": " << v << '\n';
-      o << "mode,dem_omega,fe_omega,ratio,best_fe_mode,best_overlap,fe_modes_near,captured_by_near_fe_modes\n";
-      for (const auto& r : mode_rows) {
-        for (std::size_t c = 0; c < r.size(); ++c) o << (c ? "," : "") << r[c];
-        o << '\n';
-      }
-    });
+  Table summary(out_header, {"theta_deg", "E1_over_kn_alone", "displacement_residual_alone", "cut_n_over_h",
+                             "stress_l2", "stress_l2_tt", "stress_l2_nn", "stress_l2_tn"});
+  for (const Row& r : rows)
+    summary.row().add(r.theta).add(r.e1).add(r.residual).add(r.cut).add(r.l2).add(r.l2_tt).add(r.l2_nn).add(r.l2_tn);
+  summary.write(s.out + "/summary.csv");
+  Table cuts(out_header, {"theta_deg", "cut_n_over_h", "t_over_h", "dem_sigma_tt", "dem_sigma_nn", "dem_sigma_tn",
+                          "fe_sigma_tt", "fe_sigma_nn", "fe_sigma_tn"});
+  for (const auto& r : cut_rows) cuts.add_row(r);
+  cuts.write(s.out + "/cuts.csv");
+  if (with_modes) {
+    Table modes(out_header, {"mode", "dem_omega", "fe_omega", "ratio", "best_fe_mode", "best_overlap", "fe_modes_near",
+                             "captured_by_near_fe_modes"});
+    for (const auto& r : mode_rows) modes.add_row(r);
+    modes.write(s.out + "/modes_compare.csv");
+  }
 
   std::printf("alpha %g: E1/kn = %.4f from %zu points of %zu responses (relative residual %.3f); FE %lu dofs, %.1f s\n",
               alpha, joint.E1_over_kn, joint.points, fields.size(), joint.relative_residual,
