@@ -7,6 +7,7 @@
 #include "dem_core/snapshot.hpp"
 #include "dem_core/vtu.hpp"
 #include "granular_io/command_line.hpp"
+#include "granular_io/header_lines.hpp"
 
 #include <iostream>
 #include <string>
@@ -33,6 +34,7 @@ int prepare_main(int argc, const char* const* argv) {
   const Preparation p = prepare_layer(o);
   Packing snap = p.packing;
   snap.meta.set("command", cl.invocation());
+  snap.meta.set("version", source_version());  // as the snapshot file will say, so --vtu and `vtu` agree
   add_missing_settings(snap, preparation_settings(o));
   write_snapshot(out, snap);
   if (!vtu.empty()) write_vtu(vtu, snap);
