@@ -5,6 +5,7 @@ add_library(dem_core
   src/snapshot.cpp
   src/neighbor_list.cpp
   src/engine.cpp
+  src/active_set.cpp
   src/preparation.cpp
   src/deposition.cpp
   src/protocols/grain_by_grain.cpp

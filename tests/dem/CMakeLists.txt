@@ -4,7 +4,7 @@
 file(GLOB DEM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 list(FILTER DEM_TEST_SOURCES EXCLUDE REGEX "/test_(analysis|modes|micro|dem_layer_cli)[^/]*\\.cpp$")
 add_executable(test_dem ${DEM_TEST_SOURCES})
-target_link_libraries(test_dem PRIVATE dem_response dem_core GTest::gtest_main)
+target_link_libraries(test_dem PRIVATE dem_response dem_analysis dem_core GTest::gtest_main)
 gtest_discover_tests(test_dem TEST_PREFIX dem. DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 # The dem-layer executable as a user runs it.
 add_executable(test_dem_layer_cli test_dem_layer_cli.cpp)

@@ -70,8 +70,12 @@ double max_overlap(const Engine& e) {
 }
 
 double max_speed(const Engine& e) {
-  double v2 = 0;  // fixed grains have zero velocity
-  for (std::size_t i = 0; i < e.size(); ++i) v2 = std::max(v2, e.vx()[i] * e.vx()[i] + e.vy()[i] * e.vy()[i]);
+  double v2 = 0;  // fixed and frozen grains have zero velocity
+  const auto speed2 = [&](std::size_t i) { return e.vx()[i] * e.vx()[i] + e.vy()[i] * e.vy()[i]; };
+  if (e.active_set_on())
+    for (const std::int32_t i : e.active_grains()) v2 = std::max(v2, speed2(std::size_t(i)));
+  else
+    for (std::size_t i = 0; i < e.size(); ++i) v2 = std::max(v2, speed2(i));
   return std::sqrt(v2);
 }
 

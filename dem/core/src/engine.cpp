@@ -2,6 +2,8 @@
 
 #include "dem_core/contact_forces.hpp"
 
+#include "pair_force.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -98,6 +100,10 @@ void Engine::add_grain(const Grain& g) {
   yref_.push_back(g.y);
   max_radius_ = std::max(max_radius_, g.radius);
   if (!g.fixed) ++mobile_;
+  if (!activity_.empty()) {  // a new grain is active (its pairs come with the next rebuild)
+    activity_.push_back(g.fixed ? frozen : active);
+    if (!g.fixed) active_.push_back(std::int32_t(x_.size() - 1));
+  }
   need_rebuild_ = true;
 }
 
@@ -132,6 +138,7 @@ void Engine::renumber() {
   permute(id_), permute(x_), permute(y_), permute(rot_), permute(vx_), permute(vy_), permute(w_);
   permute(fx_), permute(fy_), permute(tq_), permute(r_), permute(m_), permute(inertia_), permute(invm_);
   permute(invI_), permute(gfx_), permute(gfy_);
+  if (!activity_.empty()) permute(activity_);
   for (std::size_t k = 0; k < id_.size(); ++k) index_of_id_[id_[k]] = std::int32_t(k);
 }
 
@@ -187,6 +194,7 @@ void Engine::rebuild() {
   yref_ = y_;
   ++rebuilds_;
   need_rebuild_ = false;
+  if (!activity_.empty()) reindex_active_set();
 }
 
 void Engine::apply_body_forces(double* fx, double* fy, double* tq) const {
@@ -226,42 +234,20 @@ void Engine::force_loop(const Law& law, double* __restrict fx, double* __restric
   double* __restrict history = history_.data();
   const double dt = dt_;
   for (std::size_t i = 0; i < n; ++i) {
-    const double xi0 = x[i], yi0 = y[i], ri = r[i], vxi = vx[i], vyi = vy[i], wi = w[i];
+    const detail::PairGrain gi{x[i], y[i], r[i], vx[i], vy[i], w[i]};
     double fxi = 0, fyi = 0, tqi = 0;
     for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
       const std::int32_t j = pj[k];
-      const double dx = x[j] + shift[k] - xi0, dy = y[j] - yi0;
-      const double rsum = ri + r[j];
-      const double d2 = dx * dx + dy * dy;
-      if (d2 >= rsum * rsum) {
-        if (!Static)  // contact lost: history forgotten
-          for (int q = 0; q < NH; ++q) history[k * NH + q] = 0;
+      detail::PairResult f;
+      if (!detail::pair_force<Law, Static>(law, gi, j, shift[k], x, y, vx, vy, w, r, constants + std::size_t(k) * NC,
+                                           history + std::size_t(k) * NH, dt, f))
         continue;
-      }
-      const double dist = std::sqrt(d2);
-      const double inv = 1.0 / dist;
-      const double nx = dx * inv, ny = dy * inv;
-      const double delta = rsum - dist;
-      const double li = ri - 0.5 * delta, lj = r[j] - 0.5 * delta;
-      ContactKinematics kin{delta, 0, 0, 0};
-      if (!Static) {
-        const double rvx = vx[j] - vxi, rvy = vy[j] - vyi;
-        kin.vn = rvx * nx + rvy * ny;
-        kin.vt = -rvx * ny + rvy * nx - (li * wi + lj * w[j]);
-        if constexpr (Law::rolling) kin.wr = w[j] - wi;
-      }
-      double h[NH];
-      for (int q = 0; q < NH; ++q) h[q] = history[k * NH + q];
-      const PairForce f = law.force(constants + std::size_t(k) * NC, kin, Static ? 0.0 : dt, h);
-      if (!Static)
-        for (int q = 0; q < NH; ++q) history[k * NH + q] = h[q];
-      const double Fx = f.fn * nx - f.ft * ny, Fy = f.fn * ny + f.ft * nx;  // on j
-      fx[j] += Fx;
-      fy[j] += Fy;
-      tq[j] -= lj * f.ft;
-      fxi -= Fx;
-      fyi -= Fy;
-      tqi -= li * f.ft;
+      fx[j] += f.fx;
+      fy[j] += f.fy;
+      tq[j] += f.tq_j;
+      fxi -= f.fx;
+      fyi -= f.fy;
+      tqi += f.tq_i;
       if constexpr (Law::rolling) {
         tq[j] += f.mr;
         tqi -= f.mr;
@@ -314,6 +300,7 @@ void Engine::drift(double h) {
 }
 
 void Engine::step() {
+  if (!activity_.empty()) return step_active();
   half_kick(0.5 * dt_);
   drift(dt_);
   if (need_rebuild_) rebuild();

@@ -77,6 +77,15 @@ std::vector<PreparationParameter> preparation_parameters(PrepareOptions& o) {
       {"strict-rest-speed", "GG-strict: the next grain enters when all are slower than this, sqrt(g d)",
        &o.gg_strict.rest_speed},
       {"strict-max-time", "GG-strict: ... or after this long, sqrt(d/g)", &o.gg_strict.max_time},
+      {"strict-flowing-fraction",
+       "GG-strict: a timeout with more than this fraction of the grains moving stops the deposition (the layer flows)",
+       &o.gg_strict.flowing_fraction},
+      {"strict-active-speed",
+       "GG-strict: only grains faster than this (|v|, R|w|), or above --strict-active-force, and their contacts "
+       "are integrated, sqrt(g d) (0: the whole layer)",
+       &o.gg_strict.active_speed, true},
+      {"strict-active-force", "GG-strict: ... or with a net force |F| or torque |T|/<d> above this, <m> g",
+       &o.gg_strict.active_force},
       {"rl-showers", "RL: number of showers", &o.rl.showers},
       {"rl-phi", "RL: volume fraction of a shower", &o.rl.phi},
       {"rain-height", "RL-rain: release height above the highest landed grain, <d>", &o.rain.height},
@@ -213,6 +222,9 @@ Preparation prepare_layer(const PrepareOptions& o) {
   out.max_overlap = dep.max_overlap;
   out.max_in_flight = dep.max_in_flight;
   out.release_timeouts = dep.release_timeouts;
+  out.deposited = int(engine.mobile_count());
+  out.mean_active = dep.mean_active;
+  out.mean_halo = dep.mean_halo;
   out.deposition_steps = engine.steps();
 
   bool polish = true;
@@ -264,7 +276,14 @@ Preparation prepare_layer(const PrepareOptions& o) {
   m.set("kinetic_energy_per_grain", r.kinetic_energy_per_grain);
   m.set("max_deposition_overlap", out.max_overlap);
   m.set("max_in_flight", out.max_in_flight);
-  if (o.protocol == Protocol::GG_strict) m.set("release_timeouts", out.release_timeouts);
+  if (o.protocol == Protocol::GG_strict) {
+    m.set("release_timeouts", out.release_timeouts);
+    m.set("deposited_grains", out.deposited);
+    if (o.gg_strict.active_speed > 0) {
+      m.set("mean_active_grains", out.mean_active);
+      m.set("mean_halo_grains", out.mean_halo);
+    }
+  }
   m.set("deposition_steps", out.deposition_steps);
   if (o.flow_rule == FlowRule::free_dynamics) {
     m.set("free_steps", out.free_steps);

@@ -17,13 +17,15 @@ struct DepositionRecord {
   double max_overlap = 0;    // largest overlap seen at the checks, <d>
   int max_in_flight = 0;     // most grains in flight when a grain was released
   int release_timeouts = 0;  // grains released before their predecessors were at rest
+  double mean_active = 0, mean_halo = 0;  // active set: integrated and halo grains per step
+  bool stopped_flowing = false;  // the deposition stopped early because the layer flows
 };
 
 class Deposition {
 public:
   virtual ~Deposition() = default;
-  // Adds o.grains mobile grains, ids from e.size() on, and runs the dynamics
-  // until the last one has landed.
+  // Adds o.grains mobile grains (fewer if it stops in a flowing layer), ids
+  // from e.size() on, and runs the dynamics until the last one has landed.
   virtual DepositionRecord deposit(Engine& e) = 0;
 };
 
@@ -55,7 +57,8 @@ private:
 
 // Largest overlap among the current contacts (a checkpoint, O(contacts)).
 double max_overlap(const Engine& e);
-// Largest speed among the mobile grains.
+// Largest speed among the mobile grains (with an active set: the active ones;
+// the others are at rest).
 double max_speed(const Engine& e);
 // Number of mobile grains faster than speed.
 int count_faster(const Engine& e, double speed);

@@ -41,6 +41,19 @@ struct RestCriterion {
   double force = 1e-4, torque = 1e-4, kinetic_energy = 1e-10;
 };
 
+// Thresholds of the active set (dem/README.md "Active set"): a grain is quiet
+// when its speed |v| and R |w| are below speed (sqrt(g d)) and its net force
+// |F| and torque |T| / <d> below force (<m> g).
+struct ActiveSetOptions {
+  double speed = 1e-3, force = 1e-3;
+};
+
+// Integrated and watched grain-steps since the active set was switched on.
+struct ActiveSetStats {
+  long steps = 0;
+  double active_grain_steps = 0, halo_grain_steps = 0;
+};
+
 struct RelaxOptions {
   RestCriterion rest;
   long max_steps = 400000;      // budget; not at rest by then -> flowing
@@ -74,6 +87,23 @@ public:
   // holds for the undamped contact law, or the budget is spent, or the layer
   // moves by flow_distance along t (flowing).  Restores dt afterwards.
   RelaxResult relax(const RelaxOptions& options);
+
+  // Active set: from here on step() integrates only the active grains (the
+  // grains not quiet, and those in contact with one) and computes the forces
+  // of those and of their frozen Verlet neighbours (the halo).  A frozen grain
+  // keeps its position, has zero velocity, and its force is constant, since
+  // nothing around it moves; a halo grain whose force leaves the threshold,
+  // or that touches a grain that is not quiet, becomes active; an active grain
+  // that is quiet, as are all its active contacts, is frozen (velocity set to
+  // zero).  New grains are active.  end_active_set() returns to the
+  // all-grain integration, whose state (forces included) is then exact.
+  void begin_active_set(const ActiveSetOptions& options);
+  void end_active_set();
+  bool active_set_on() const { return !activity_.empty(); }
+  // Internal indices of the integrated grains (active set on).
+  const std::vector<std::int32_t>& active_grains() const { return active_; }
+  bool is_active(std::int64_t id) const;
+  const ActiveSetStats& active_set_stats() const { return active_stats_; }
 
   // Appends a grain (deposition); id must be new.
   void add_grain(const Grain& grain);
@@ -132,6 +162,23 @@ private:
   std::vector<double> constants_;  // law_constants_ values per pair
   bool need_rebuild_ = true;
   std::vector<double> sfx_, sfy_, stq_;  // scratch for static_residual
+
+  // Active set (active_set.cpp).  activity_ per grain: frozen, halo, active.
+  enum Activity : char { frozen = 0, halo = 1, active = 2 };
+  ActiveSetOptions active_options_;
+  std::vector<char> activity_, quiet_, blocked_, to_wake_;
+  std::vector<std::int32_t> active_, halo_;
+  std::vector<std::int32_t> set_pairs_;             // pairs with a grain active or halo
+  std::vector<std::int32_t> owner_;                 // grain i of each pair of pairs_
+  std::vector<std::int32_t> as_j_start_, as_j_;     // pairs of each grain as j (CSR)
+  ActiveSetStats active_stats_;
+  void step_active();
+  void reindex_active_set();
+  void collect_active_set();
+  void update_activity();
+  bool quiet(std::size_t i) const;
+  template <class Law>
+  void active_force_loop(const Law& law);
 
   void rebuild();
   void renumber();

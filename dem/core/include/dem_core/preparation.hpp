@@ -50,8 +50,14 @@ struct GrainByGrainOptions {
 // GG-strict: one grain at random t, bottom drop_height above the local surface
 // (impact energy m g drop_height), zero velocity; the next one enters when
 // every mobile grain is slower than rest_speed (or after max_time, counted).
+// A timeout with more than flowing_fraction of the mobile grains faster than
+// rest_speed: the layer flows; the deposition stops there and the flow rule
+// judges the layer deposited so far.  The engine integrates only the active
+// grains (Engine::begin_active_set), with the thresholds active_speed and
+// active_force; active_speed 0: the whole layer is integrated.
 struct StrictGrainByGrainOptions {
-  double drop_height = 0.25, rest_speed = 0.05, max_time = 20;
+  double drop_height = 0.25, rest_speed = 0.05, max_time = 20, flowing_fraction = 0.5;
+  double active_speed = 1e-2, active_force = 0.3;
 };
 // RL: showers of grains placed at random, without overlap, at volume fraction
 // phi, just above the growing surface, released together.
@@ -116,6 +122,9 @@ struct Preparation {
   double max_overlap = 0;  // largest overlap seen at the checks during deposition, <d>
   int max_in_flight = 0;   // most grains in flight at a release (deposition)
   int release_timeouts = 0;  // GG-strict: grains released before the layer was at rest
+  int deposited = 0;         // mobile grains deposited (GG-strict stops early in a flowing layer)
+  // GG-strict with the active set: mean numbers of integrated and halo grains per step.
+  double mean_active = 0, mean_halo = 0;
   // free-dynamics: time to rest (or the time run), mean displacement along t, <d>.
   double free_time = 0, free_displacement = 0;
 };

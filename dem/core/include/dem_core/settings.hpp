@@ -93,6 +93,9 @@ void visit_fields(G& strict, V& v) {
   v.value("drop_height", strict.drop_height);
   v.value("rest_speed", strict.rest_speed);
   v.value("max_time", strict.max_time);
+  v.value("flowing_fraction", strict.flowing_fraction);
+  v.value("active_speed", strict.active_speed);
+  v.value("active_force", strict.active_force);
 }
 
 template <class R, class V, SettingsOf<R, ShowerOptions> = 0>

@@ -2,7 +2,9 @@
 // drop_height above the local surface, at rest; the next one enters only when
 // every mobile grain has been slower than rest_speed for 0.25 sqrt(d/g) (five
 // checks: longer than a bouncing grain stays that slow at its apex), or after
-// max_time (counted as a timeout).
+// max_time (counted as a timeout).  A timeout while most grains move
+// (flowing_fraction) means the layer flows: the deposition stops.  Only the active grains are integrated
+// (Engine::begin_active_set) unless active_speed is 0.
 #include "protocols/protocols.hpp"
 
 #include <algorithm>
@@ -22,6 +24,8 @@ public:
     const std::int64_t first_id = std::int64_t(e.size());
     const long check_every = std::max(1L, long(std::lround(0.05 / e.dt())));
     const int quiet_checks = 5;
+    const bool active_set = p_.active_speed > 0;
+    if (active_set) e.begin_active_set({p_.active_speed, p_.active_force});
     for (int k = 0; k < o_.grains; ++k) {
       rec.max_in_flight = std::max(rec.max_in_flight, 1 + deposition::count_faster(e, p_.rest_speed));
       const deposition::SurfaceProfile surface(e.x(), e.y(), e.radius(), width_, 0.25);
@@ -36,8 +40,14 @@ public:
         if (e.time() - released > p_.max_time) {
           ++rec.release_timeouts;
           if (o_.progress) o_.progress(timeout_message(e, k));
+          rec.stopped_flowing =
+              deposition::count_faster(e, p_.rest_speed) > p_.flowing_fraction * double(e.mobile_count());
           break;
         }
+      }
+      if (rec.stopped_flowing) {
+        if (o_.progress) o_.progress("GG-strict: the layer flows; deposition stopped at " + std::to_string(k + 1) + " grains");
+        break;
       }
       if ((k + 1) % 100 == 0) {
         rec.max_overlap = std::max(rec.max_overlap, deposition::max_overlap(e));
@@ -48,6 +58,12 @@ public:
           o_.progress(msg.str());
         }
       }
+    }
+    if (active_set) {
+      const ActiveSetStats& s = e.active_set_stats();
+      rec.mean_active = s.steps ? s.active_grain_steps / double(s.steps) : 0.0;
+      rec.mean_halo = s.steps ? s.halo_grain_steps / double(s.steps) : 0.0;
+      e.end_active_set();
     }
     return rec;
   }
