@@ -151,6 +151,8 @@ std::vector<std::string> profile_files(const std::string& dir, const std::vector
 
 TEST_F(DemLayerCli, PrepareWritesAStaticSnapshotWithItsCommandSeedAndThickness) {
   EXPECT_NE(prepare_.out.find("status: static"), std::string::npos) << prepare_.out;
+  // The counted progress of the deposition, its last line at 100 of 100 grains.
+  EXPECT_NE(prepare_.err.find("prepare: deposition: 100/100 grains"), std::string::npos) << prepare_.err;
   const Packing p = read_snapshot(path("layer.snap"));
   long mobile = 0;
   for (const Grain& g : p.grains) mobile += !g.fixed;

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <unistd.h>
 
@@ -55,8 +56,24 @@ std::string snapshot_bytes(const Packing& p, const std::string& name) {
 class EveryProtocol : public ::testing::TestWithParam<Protocol> {};
 
 TEST_P(EveryProtocol, GivesAStaticLayerWhoseBaseCarriesTheWeight) {
-  const PrepareOptions o = small(GetParam(), 12);
+  PrepareOptions o = small(GetParam(), 12);
+  // Counted progress: deposition counts never decrease and end at o.grains;
+  // the free dynamics counts steps of the longest free evolution, FIRE of its budget.
+  std::map<std::string, std::vector<std::pair<long, long>>> counts;
+  o.counted_progress = [&](const std::string& stage, long done, long total) {
+    counts[stage].push_back({done, total});
+  };
   const Preparation prep = prepare_layer(o);
+  ASSERT_FALSE(counts["deposition"].empty());
+  for (std::size_t k = 0; k < counts["deposition"].size(); ++k) {
+    EXPECT_EQ(counts["deposition"][k].second, o.grains);
+    if (k > 0) EXPECT_GE(counts["deposition"][k].first, counts["deposition"][k - 1].first);
+  }
+  EXPECT_EQ(counts["deposition"].back().first, o.grains);
+  ASSERT_FALSE(counts["free dynamics"].empty());
+  EXPECT_EQ(counts["free dynamics"].back().first, prep.free_steps);
+  EXPECT_EQ(counts["free dynamics"].back().second, std::lround(o.free.time / prep.packing.meta.number("dt")));
+  for (const auto& [done, total] : counts["relaxation"]) EXPECT_EQ(total, o.relax.max_steps);
   ASSERT_EQ(prep.status, RelaxStatus::at_rest) << prep.packing.meta.get("free_time_run");
   const Packing& p = prep.packing;
   EXPECT_EQ(p.meta.get("protocol"), protocol_name(GetParam()));

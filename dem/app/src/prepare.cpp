@@ -7,8 +7,11 @@
 #include "dem_core/snapshot.hpp"
 #include "dem_core/vtu.hpp"
 #include "granular_io/command_line.hpp"
+#include "granular_io/progress.hpp"
 
 #include <iostream>
+#include <map>
+#include <tuple>
 #include <string>
 
 namespace granular::dem {
@@ -30,6 +33,19 @@ int prepare_main(int argc, const char* const* argv) {
   if (!vtu.empty()) require_writable_output(vtu, "--vtu", false);
   ProgressReporter reporter("prepare", "", progress.get());
   o.progress = [&](const std::string& status) { reporter.note(status); };
+  // One counted line per stage (done/total, rate, ETA), its clock started at the stage's first report.
+  std::map<std::string, ProgressReporter> stages;
+  o.counted_progress = [&](const std::string& stage, long done, long total) {
+    static const std::map<std::string, std::string> units{
+        {"deposition", "grains"}, {"free dynamics", "steps of the free time"}, {"relaxation", "FIRE steps of the budget"}};
+    auto it = stages.find(stage);
+    if (it == stages.end())
+      it = stages.emplace(std::piecewise_construct, std::forward_as_tuple(stage),
+                          std::forward_as_tuple("prepare: " + stage, units.count(stage) ? units.at(stage) : "",
+                                                progress.get()))
+               .first;
+    it->second.update(done, total);
+  };
   const Preparation p = prepare_layer(o);
   Packing snap = p.packing;
   snap.meta.set("command", cl.invocation());

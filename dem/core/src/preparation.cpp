@@ -146,8 +146,8 @@ struct FreeEvolution {
   double time = 0, displacement = 0;
 };
 
-FreeEvolution evolve_freely(Engine& e, const FreeDynamicsOptions& f,
-                            const std::function<void(const std::string&)>& progress) {
+FreeEvolution evolve_freely(Engine& e, const FreeDynamicsOptions& f, const PrepareOptions& o) {
+  const auto& progress = o.progress;
   FreeEvolution out;
   const long sample = 10;
   const long window = std::max(sample, long(std::lround(f.window / e.dt() / sample)) * sample);
@@ -168,6 +168,7 @@ FreeEvolution evolve_freely(Engine& e, const FreeDynamicsOptions& f,
     const double samples = double(window / sample);
     ke /= samples, v /= samples;
     const StaticResidual r = e.static_residual();
+    if (o.counted_progress) o.counted_progress("free dynamics", e.steps() - s0, std::lround(f.time / e.dt()));
     if (progress) {
       std::ostringstream msg;
       msg << "free dynamics: t = " << e.time() - t0 << ", <v_t> = " << v << ", <E_k> = " << ke
@@ -230,7 +231,7 @@ Preparation prepare_layer(const PrepareOptions& o) {
   bool polish = true;
   if (o.flow_rule == FlowRule::free_dynamics) {
     if (o.progress) o.progress("deposited; free damped dynamics");
-    const FreeEvolution fe = evolve_freely(engine, o.free, o.progress);
+    const FreeEvolution fe = evolve_freely(engine, o.free, o);
     out.free_steps = fe.steps;
     out.free_time = fe.time;
     out.free_displacement = fe.displacement;
@@ -240,8 +241,10 @@ Preparation prepare_layer(const PrepareOptions& o) {
   if (polish) {
     if (o.progress) o.progress("relaxing to rest (FIRE)");
     RelaxOptions ro = o.relax;
-    if (o.progress && !ro.progress)
+    if ((o.progress || o.counted_progress) && !ro.progress)
       ro.progress = [&](long s, double f) {
+        if (o.counted_progress) o.counted_progress("relaxation", s, ro.max_steps);
+        if (!o.progress) return;
         std::ostringstream msg;
         msg << "relax: " << s << " steps, max residual force " << f;
         o.progress(msg.str());

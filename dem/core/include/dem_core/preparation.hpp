@@ -51,7 +51,7 @@ struct GrainByGrainOptions {
 // (impact energy m g drop_height), zero velocity; the next one enters when
 // every mobile grain is slower than rest_speed (or after max_time, counted).
 // A timeout with more than flowing_fraction of the mobile grains faster than
-// rest_speed: the layer flows; the deposition stops there and the flow rule
+// rest_speed, once L / <d> grains are down: the layer flows; the deposition stops there and the flow rule
 // judges the layer deposited so far.  The engine integrates only the active
 // grains (Engine::begin_active_set), with the thresholds active_speed and
 // active_force; active_speed 0: the whole layer is integrated.
@@ -100,6 +100,10 @@ struct PrepareOptions {
   RainOptions rain;
   FreeDynamicsOptions free;
   std::function<void(const std::string&)> progress;  // one-line messages, optional
+  // Counted progress, optional: (stage, done, total) with the stages
+  // "deposition" (grains deposited of o.grains), "free dynamics" (steps of the
+  // longest free evolution) and "relaxation" (FIRE steps of the budget).
+  std::function<void(const std::string&, long, long)> counted_progress;
 };
 
 // The tunables of the protocols and flow rules, for the command line

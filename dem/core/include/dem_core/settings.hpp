@@ -139,6 +139,7 @@ void visit_fields(P& o, V& v) {
   v.nested("rain_", o.rain);
   v.nested("free_", o.free);
   v.callback(o.progress);
+  v.callback(o.counted_progress);
 }
 
 // Writes every setting into a Header (existing keys are updated in place).

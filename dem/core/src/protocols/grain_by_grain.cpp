@@ -4,14 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace granular::dem {
 namespace {
 
-class GrainByGrain : public Deposition {
+class GrainByGrain : public DepositionProtocol {
 public:
-  GrainByGrain(const PrepareOptions& o, double width, Random& rng) : o_(o), p_(o.gg), width_(width), rng_(rng) {}
+  GrainByGrain(const PrepareOptions& o, double width, Random& rng) : DepositionProtocol(o, width, rng), p_(o.gg) {}
 
   DepositionRecord deposit(Engine& e) override {
     struct InFlight {
@@ -20,7 +19,8 @@ public:
     };
     DepositionRecord rec;
     std::vector<InFlight> flying;
-    std::int64_t next_id = std::int64_t(e.size());
+    const std::int64_t first_id = std::int64_t(e.size());
+    std::int64_t next_id = first_id;
     const std::int64_t last_id = next_id + o_.grains;
     const long feed_every = std::max(1L, long(std::lround(0.05 / e.dt())));
     const int tries = std::max(1, int(width_ / p_.spacing));
@@ -50,12 +50,7 @@ public:
         }
       }
       e.run(feed_every);
-      if (o_.progress && (e.steps() % (feed_every * 400)) < feed_every) {
-        std::ostringstream msg;
-        msg << "GG: " << (next_id - (last_id - o_.grains)) << "/" << o_.grains << " grains, t = " << e.time()
-            << ", " << e.steps() << " steps";
-        o_.progress(msg.str());
-      }
+      report(next_id - first_id);
       if (e.steps() % (feed_every * 200) < feed_every)
         rec.max_overlap = std::max(rec.max_overlap, deposition::max_overlap(e));
     }
@@ -63,10 +58,7 @@ public:
   }
 
 private:
-  const PrepareOptions& o_;
   const GrainByGrainOptions& p_;
-  double width_;
-  Random& rng_;
 };
 
 }  // namespace

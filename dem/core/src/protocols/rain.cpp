@@ -7,15 +7,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace granular::dem {
 namespace {
 
-class Rain : public Deposition {
+class Rain : public DepositionProtocol {
 public:
-  Rain(const PrepareOptions& o, double width, Random& rng) : o_(o), p_(o.rain), width_(width), rng_(rng) {}
+  Rain(const PrepareOptions& o, double width, Random& rng) : DepositionProtocol(o, width, rng), p_(o.rain) {}
 
   DepositionRecord deposit(Engine& e) override {
     struct InFlight {
@@ -54,12 +53,7 @@ public:
         ++released;
       }
       e.run(feed_steps);
-      if (o_.progress && e.steps() % (feed_steps * 400) < feed_steps) {
-        std::ostringstream msg;
-        msg << "RL-rain: " << released << "/" << o_.grains << " grains, t = " << e.time() << ", " << e.steps()
-            << " steps";
-        o_.progress(msg.str());
-      }
+      report(released);
       if (e.steps() % (feed_steps * 200) < feed_steps)
         rec.max_overlap = std::max(rec.max_overlap, deposition::max_overlap(e));
     }
@@ -70,10 +64,7 @@ public:
   }
 
 private:
-  const PrepareOptions& o_;
   const RainOptions& p_;
-  double width_;
-  Random& rng_;
 
   template <class List>
   bool clear(const Engine& e, const List& flying, double x, double y, double r) const {

@@ -5,19 +5,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 namespace granular::dem {
 namespace {
 
-class Showers : public Deposition {
+class Showers : public DepositionProtocol {
 public:
-  Showers(const PrepareOptions& o, double width, Random& rng) : o_(o), p_(o.rl), width_(width), rng_(rng) {}
+  Showers(const PrepareOptions& o, double width, Random& rng) : DepositionProtocol(o, width, rng), p_(o.rl) {}
 
   DepositionRecord deposit(Engine& e) override {
     DepositionRecord rec;
-    std::int64_t next_id = std::int64_t(e.size());
+    const std::int64_t first_id = std::int64_t(e.size());
+    std::int64_t next_id = first_id;
     const int showers = std::max(1, p_.showers);
     const double gap = 1.0;
     for (int s = 0; s < showers; ++s) {
@@ -33,21 +33,13 @@ public:
       const long steps = long(std::ceil(1.2 * fall / e.dt()));
       for (long k = 0; k < steps; k += 1000) e.run(std::min(1000L, steps - k));
       rec.max_overlap = std::max(rec.max_overlap, deposition::max_overlap(e));
-      if (o_.progress) {
-        std::ostringstream msg;
-        msg << "RL: shower " << s + 1 << "/" << showers << " landed, t = " << e.time() << ", " << e.steps()
-            << " steps";
-        o_.progress(msg.str());
-      }
+      report(next_id - first_id);
     }
     return rec;
   }
 
 private:
-  const PrepareOptions& o_;
   const ShowerOptions& p_;
-  double width_;
-  Random& rng_;
 
   // Random sequential addition in [0, width) x [y0, y0 + height) with a cell grid.
   void place_without_overlap(Engine& e, std::int64_t first_id, int count, double y0, double height) {

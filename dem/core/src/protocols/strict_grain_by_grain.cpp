@@ -3,7 +3,8 @@
 // every mobile grain has been slower than rest_speed for 0.25 sqrt(d/g) (five
 // checks: longer than a bouncing grain stays that slow at its apex), or after
 // max_time (counted as a timeout).  A timeout while most grains move
-// (flowing_fraction) means the layer flows: the deposition stops.  Only the active grains are integrated
+// (flowing_fraction), once a row's worth of grains (L / <d>) is down, means
+// the layer flows: the deposition stops.  Only the active grains are integrated
 // (Engine::begin_active_set) unless active_speed is 0.
 #include "protocols/protocols.hpp"
 
@@ -14,10 +15,10 @@
 namespace granular::dem {
 namespace {
 
-class StrictGrainByGrain : public Deposition {
+class StrictGrainByGrain : public DepositionProtocol {
 public:
   StrictGrainByGrain(const PrepareOptions& o, double width, Random& rng)
-      : o_(o), p_(o.gg_strict), width_(width), rng_(rng) {}
+      : DepositionProtocol(o, width, rng), p_(o.gg_strict) {}
 
   DepositionRecord deposit(Engine& e) override {
     DepositionRecord rec;
@@ -40,8 +41,10 @@ public:
         if (e.time() - released > p_.max_time) {
           ++rec.release_timeouts;
           if (o_.progress) o_.progress(timeout_message(e, k));
-          rec.stopped_flowing =
-              deposition::count_faster(e, p_.rest_speed) > p_.flowing_fraction * double(e.mobile_count());
+          // Once a row's worth of grains is down (before, lone grains roll on the bare base).
+          const bool covered = (k + 1) * (o_.sizes.d_min + o_.sizes.d_max) / 2 >= width_;
+          rec.stopped_flowing = covered && deposition::count_faster(e, p_.rest_speed) >
+                                               p_.flowing_fraction * double(e.mobile_count());
           break;
         }
       }
@@ -49,15 +52,8 @@ public:
         if (o_.progress) o_.progress("GG-strict: the layer flows; deposition stopped at " + std::to_string(k + 1) + " grains");
         break;
       }
-      if ((k + 1) % 100 == 0) {
-        rec.max_overlap = std::max(rec.max_overlap, deposition::max_overlap(e));
-        if (o_.progress) {
-          std::ostringstream msg;
-          msg << "GG-strict: " << k + 1 << "/" << o_.grains << " grains, t = " << e.time() << ", " << e.steps()
-              << " steps, " << rec.release_timeouts << " timeouts";
-          o_.progress(msg.str());
-        }
-      }
+      report(k + 1);
+      if ((k + 1) % 100 == 0) rec.max_overlap = std::max(rec.max_overlap, deposition::max_overlap(e));
     }
     if (active_set) {
       const ActiveSetStats& s = e.active_set_stats();
@@ -69,7 +65,7 @@ public:
   }
 
 private:
-  const PrepareOptions& o_;
+  const StrictGrainByGrainOptions& p_;
 
   static std::string timeout_message(const Engine& e, int k) {
     std::size_t fastest = 0;
@@ -83,9 +79,6 @@ private:
         << e.x()[fastest] << ", " << e.y()[fastest] << ") still moves at " << std::sqrt(v2);
     return msg.str();
   }
-  const StrictGrainByGrainOptions& p_;
-  double width_;
-  Random& rng_;
 };
 
 }  // namespace
