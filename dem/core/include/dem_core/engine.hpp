@@ -43,9 +43,10 @@ struct RestCriterion {
 
 // Thresholds of the active set (dem/README.md "Active set"): a grain is quiet
 // when its speed |v| and R |w| are below speed (sqrt(g d)) and its net force
-// |F| and torque |T| / <d> below force (<m> g).
+// |F| and torque |T| / <d> below force (<m> g).  Both required, > 0 (the
+// GG-strict defaults and why: StrictGrainByGrainOptions).
 struct ActiveSetOptions {
-  double speed = 1e-3, force = 1e-3;
+  double speed = 0, force = 0;
 };
 
 // Integrated and watched grain-steps since the active set was switched on.

@@ -54,7 +54,10 @@ struct GrainByGrainOptions {
 // rest_speed, once L / <d> grains are down: the layer flows; the deposition stops there and the flow rule
 // judges the layer deposited so far.  The engine integrates only the active
 // grains (Engine::begin_active_set), with the thresholds active_speed and
-// active_force; active_speed 0: the whole layer is integrated.
+// active_force; active_speed 0: the whole layer is integrated.  The
+// thresholds sit above the ringing the impacts leave in the layer (1e-3 to
+// 1e-2 sqrt(g d)), which would otherwise keep it all active, and the force
+// one below the weight of the lightest grain, so a falling grain is never quiet.
 struct StrictGrainByGrainOptions {
   double drop_height = 0.25, rest_speed = 0.05, max_time = 20, flowing_fraction = 0.5;
   double active_speed = 1e-2, active_force = 0.3;
