@@ -77,6 +77,15 @@ std::vector<PreparationParameter> preparation_parameters(PrepareOptions& o) {
       {"strict-rest-speed", "GG-strict: the next grain enters when all are slower than this, sqrt(g d)",
        &o.gg_strict.rest_speed},
       {"strict-max-time", "GG-strict: ... or after this long, sqrt(d/g)", &o.gg_strict.max_time},
+      {"strict-flowing-fraction",
+       "GG-strict: a timeout with more than this fraction of the grains moving stops the deposition (the layer flows)",
+       &o.gg_strict.flowing_fraction},
+      {"strict-active-speed",
+       "GG-strict: only grains faster than this (|v|, R|w|), or above --strict-active-force, and their contacts "
+       "are integrated, sqrt(g d) (0: the whole layer)",
+       &o.gg_strict.active_speed, true},
+      {"strict-active-force", "GG-strict: ... or with a net force |F| or torque |T|/<d> above this, <m> g",
+       &o.gg_strict.active_force},
       {"rl-showers", "RL: number of showers", &o.rl.showers},
       {"rl-phi", "RL: volume fraction of a shower", &o.rl.phi},
       {"rain-height", "RL-rain: release height above the highest landed grain, <d>", &o.rain.height},
@@ -137,8 +146,8 @@ struct FreeEvolution {
   double time = 0, displacement = 0;
 };
 
-FreeEvolution evolve_freely(Engine& e, const FreeDynamicsOptions& f,
-                            const std::function<void(const std::string&)>& progress) {
+FreeEvolution evolve_freely(Engine& e, const FreeDynamicsOptions& f, const PrepareOptions& o) {
+  const auto& progress = o.progress;
   FreeEvolution out;
   const long sample = 10;
   const long window = std::max(sample, long(std::lround(f.window / e.dt() / sample)) * sample);
@@ -159,6 +168,7 @@ FreeEvolution evolve_freely(Engine& e, const FreeDynamicsOptions& f,
     const double samples = double(window / sample);
     ke /= samples, v /= samples;
     const StaticResidual r = e.static_residual();
+    if (o.counted_progress) o.counted_progress("free dynamics", e.steps() - s0, std::lround(f.time / e.dt()));
     if (progress) {
       std::ostringstream msg;
       msg << "free dynamics: t = " << e.time() - t0 << ", <v_t> = " << v << ", <E_k> = " << ke
@@ -213,12 +223,15 @@ Preparation prepare_layer(const PrepareOptions& o) {
   out.max_overlap = dep.max_overlap;
   out.max_in_flight = dep.max_in_flight;
   out.release_timeouts = dep.release_timeouts;
+  out.deposited = int(engine.mobile_count());
+  out.mean_active = dep.mean_active;
+  out.mean_halo = dep.mean_halo;
   out.deposition_steps = engine.steps();
 
   bool polish = true;
   if (o.flow_rule == FlowRule::free_dynamics) {
     if (o.progress) o.progress("deposited; free damped dynamics");
-    const FreeEvolution fe = evolve_freely(engine, o.free, o.progress);
+    const FreeEvolution fe = evolve_freely(engine, o.free, o);
     out.free_steps = fe.steps;
     out.free_time = fe.time;
     out.free_displacement = fe.displacement;
@@ -228,8 +241,10 @@ Preparation prepare_layer(const PrepareOptions& o) {
   if (polish) {
     if (o.progress) o.progress("relaxing to rest (FIRE)");
     RelaxOptions ro = o.relax;
-    if (o.progress && !ro.progress)
+    if ((o.progress || o.counted_progress) && !ro.progress)
       ro.progress = [&](long s, double f) {
+        if (o.counted_progress) o.counted_progress("relaxation", s, ro.max_steps);
+        if (!o.progress) return;
         std::ostringstream msg;
         msg << "relax: " << s << " steps, max residual force " << f;
         o.progress(msg.str());
@@ -264,7 +279,14 @@ Preparation prepare_layer(const PrepareOptions& o) {
   m.set("kinetic_energy_per_grain", r.kinetic_energy_per_grain);
   m.set("max_deposition_overlap", out.max_overlap);
   m.set("max_in_flight", out.max_in_flight);
-  if (o.protocol == Protocol::GG_strict) m.set("release_timeouts", out.release_timeouts);
+  if (o.protocol == Protocol::GG_strict) {
+    m.set("release_timeouts", out.release_timeouts);
+    m.set("deposited_grains", out.deposited);
+    if (o.gg_strict.active_speed > 0) {
+      m.set("mean_active_grains", out.mean_active);
+      m.set("mean_halo_grains", out.mean_halo);
+    }
+  }
   m.set("deposition_steps", out.deposition_steps);
   if (o.flow_rule == FlowRule::free_dynamics) {
     m.set("free_steps", out.free_steps);
