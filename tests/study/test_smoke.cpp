@@ -66,6 +66,11 @@ end
   ASSERT_EQ(run(cmd + " > " + dir.file("run1.txt") + " 2>&1"), 0) << read_file(dir.file("run1.txt"));
   const std::string first = read_file(dir.file("run1.txt"));
   EXPECT_NE(first.find("8 stages run, 0 already done"), std::string::npos) << first;
+  // Progress on stderr after each stage, the ETA from the cost model.
+  EXPECT_NE(first.find("granular-study: 1/8 stages done, elapsed "), std::string::npos) << first;
+  EXPECT_NE(first.find(", ETA "), std::string::npos) << first;
+  EXPECT_NE(first.find("granular-study: 7/8 stages done, elapsed "), std::string::npos) << first;
+  EXPECT_NE(first.find("granular-study: 8/8 stages done"), std::string::npos) << first;
 
   // The fit table parses: two alphas, finite moduli with errors.
   const StudyParameters p = read_parameters(dir.file("out/study.prm"));
@@ -87,9 +92,10 @@ end
 
   // Same command again: every stage skipped, no result file rewritten.
   const auto before = times_of_every_file(dir.file("out"));
-  ASSERT_EQ(run(cmd + " > " + dir.file("run2.txt") + " 2>&1"), 0) << read_file(dir.file("run2.txt"));
+  ASSERT_EQ(run(cmd + " --quiet > " + dir.file("run2.txt") + " 2>&1"), 0) << read_file(dir.file("run2.txt"));
   const std::string second = read_file(dir.file("run2.txt"));
   EXPECT_NE(second.find("0 stages run, 8 already done"), std::string::npos) << second;
+  EXPECT_EQ(second.find("granular-study: "), std::string::npos) << "--quiet prints no progress: " << second;
   EXPECT_EQ(times_of_every_file(dir.file("out")), before);
 
   // A changed result-changing parameter makes new folders beside the old ones.

@@ -50,19 +50,21 @@ int cmd_run(int argc, const char* const* argv) {
                  "fits, micro, modes), then the report.  Rerun the same command to resume after an interruption.");
   std::vector<std::string> prm;
   std::string preset, out, bin_dir;
-  bool dry_run = false;
+  bool dry_run = false, quiet = false;
   cl.positional("PRM", "parameter file (granular-study print-parameters writes a documented default)", prm, 0);
   cl.option("preset", "a shipped parameter file instead of PRM: quick or paper", preset);
   cl.option("out", "output folder (overrides 'output folder' of the file)", out);
   cl.option("bin-dir", "folder of dem-layer and orthofit (default: beside granular-study)", bin_dir);
   cl.flag("dry-run", "print the plan (stages, commands, folders, what is done) and its estimated time; run nothing",
           dry_run);
+  cl.flag("quiet", "no progress lines on stderr (stage lines and the summary still go to stdout)", quiet);
   if (!cl.parse(argc, argv)) return 0;
   if (prm.size() + !preset.empty() != 1) throw UsageError("give one parameter file or --preset NAME");
   RunRequest r;
   r.parameters = load(preset.empty() ? prm[0] : preset_path(preset), out, bin_dir);
   r.tools = Tools::find(r.parameters.bin_dir, self_path());
   r.dry_run = dry_run;
+  r.quiet = quiet;
   r.command = cl.invocation();
   return run_study(r, std::cout);
 }

@@ -5,13 +5,17 @@
 #include "granular_study/subprocess.hpp"
 
 #include "granular_io/atomic_file.hpp"
+#include "granular_io/progress.hpp"
 
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 namespace fs = std::filesystem;
 
@@ -62,6 +66,66 @@ void link_fit_inputs(const Stage& s, const StudyPlan& plan, const StudyFolder& f
   }
 }
 
+// A stage the run would do: not done, and not an ensemble of a plan that makes none.
+bool still_to_run(const Stage& s, const StudyParameters& p, const StudyFolder& f) {
+  return !f.done(s) && !(s.kind == StageKind::ensemble && !p.ensembles);
+}
+
+// Wall time of every stage still to run, from a cost model calibrated on the records finished so far.
+double remaining_seconds(const StudyPlan& plan, const StudyParameters& p, const StudyFolder& f) {
+  const CostModel cost(plan, p, f);
+  double total = 0;
+  for (std::size_t i = 0; i < plan.stages.size(); ++i)
+    if (still_to_run(plan.stages[i], p, f)) total += cost.remaining(i).seconds;
+  return total;
+}
+
+// While a stage's program runs, repeats the last line of its log (its own
+// progress line) every interval, when it changed.
+class LogWatch {
+public:
+  LogWatch(std::string label, std::string log, std::ostream* out, double interval_seconds = 30)
+      : label_(std::move(label)), log_(std::move(log)), out_(out) {
+    if (!out_) return;
+    thread_ = std::thread([this, interval_seconds] {
+      std::unique_lock<std::mutex> lock(mutex_);
+      std::string shown;
+      while (!stop_.wait_for(lock, std::chrono::duration<double>(interval_seconds), [this] { return stopping_; })) {
+        const std::string line = last_line();
+        if (!line.empty() && line != shown) *out_ << "  " << label_ << " | " << line << std::endl;
+        shown = line;
+      }
+    });
+  }
+  ~LogWatch() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    stop_.notify_one();
+    thread_.join();
+  }
+  LogWatch(const LogWatch&) = delete;
+  LogWatch& operator=(const LogWatch&) = delete;
+
+private:
+  std::string label_, log_;
+  std::ostream* out_;
+  std::mutex mutex_;
+  std::condition_variable stop_;
+  bool stopping_ = false;
+  std::thread thread_;
+
+  std::string last_line() const {
+    std::ifstream in(log_);
+    std::string line, last;
+    while (std::getline(in, line))
+      if (!line.empty()) last = line;
+    return last;
+  }
+};
+
 }  // namespace
 
 void print_plan(const RunRequest& r, std::ostream& out) {
@@ -79,7 +143,7 @@ void print_plan(const RunRequest& r, std::ostream& out) {
     const Estimate e = cost.remaining(i);
     const bool is_done = folder.done(s);
     done += is_done;
-    if (!is_done && !(s.kind == StageKind::ensemble && !p.ensembles)) total += e.seconds;
+    if (still_to_run(s, p, folder)) total += e.seconds;
     out << "\n[" << i + 1 << "/" << plan.stages.size() << "] " << stage_label(s) << ": " << progress_of(s, p, folder);
     if (!is_done) out << ", estimate " << duration_text(e.seconds) << " (" << e.basis << ")";
     out << "\n  folder: " << folder.path(s) << "\n";
@@ -114,9 +178,15 @@ int run_study(const RunRequest& r, std::ostream& out) {
     if (previous != prm.str())
       write_file_atomically(p.output_folder + "/study.prm", [&](std::ostream& o) { o << prm.str(); });
   }
+  std::ostream* progress = r.quiet ? nullptr : (r.progress ? r.progress : &std::cerr);
   const auto t0 = std::chrono::steady_clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   int ran = 0, skipped = 0, waiting = 0;
   for (std::size_t i = 0; i < plan.stages.size(); ++i) {
+    if (progress && i > 0)
+      *progress << "granular-study: " << i << "/" << plan.stages.size() << " stages done, elapsed "
+                << format_duration(elapsed()) << ", ETA " << format_duration(remaining_seconds(plan, p, folder))
+                << std::endl;
     const Stage& s = plan.stages[i];
     out << "[" << i + 1 << "/" << plan.stages.size() << "] " << stage_label(s) << ": ";
     if (folder.done(s)) {
@@ -144,7 +214,11 @@ int run_study(const RunRequest& r, std::ostream& out) {
       std::ofstream log(folder.log_path(s), std::ios::app);
       log << "$ " << command_text(inv.argv) << "\n";
     }
-    const int status = run_program(inv.argv, inv.env, folder.log_path(s));
+    int status;
+    {
+      const LogWatch watch(stage_label(s), folder.log_path(s), progress);
+      status = run_program(inv.argv, inv.env, folder.log_path(s));
+    }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
     if (status != 0) {
       out << "  failed (exit status " << status << ") after " << duration_text(secs) << "; the end of its log:\n"
@@ -159,8 +233,11 @@ int run_study(const RunRequest& r, std::ostream& out) {
     ++ran;
     out << "  done in " << duration_text(secs) << "\n";
   }
+  if (progress)
+    *progress << "granular-study: " << plan.stages.size() << "/" << plan.stages.size() << " stages done, elapsed "
+              << format_duration(elapsed()) << std::endl;
   const std::string report = write_report(p, plan, folder, r.command);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double secs = elapsed();
   out << ran << " stages run, " << skipped << " already done, " << waiting << " not run; " << duration_text(secs)
       << "\nwrote " << report << "\n";
   return waiting > 0 ? 1 : 0;

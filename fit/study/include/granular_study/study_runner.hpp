@@ -14,9 +14,15 @@ struct RunRequest {
   StudyParameters parameters;
   Tools tools;
   bool dry_run = false;
+  bool quiet = false;   // no progress lines on stderr
   std::string command;  // the invocation, for the report header
+  std::ostream* progress = nullptr;  // where progress lines go; nullptr: std::cerr
 };
 
+// After every stage a progress line "granular-study: 3/40 stages done,
+// elapsed h:mm:ss, ETA h:mm:ss" (the ETA from the cost model, recalibrated on
+// the records finished so far); during a stage, every 30 s, the last line
+// its program wrote to its log (its own done / total and ETA).
 // Returns 0 when every stage is done, 1 when a stage failed or waits for
 // inputs that this run cannot make.  Throws Interrupted on SIGINT / SIGTERM.
 int run_study(const RunRequest& request, std::ostream& out);
