@@ -64,7 +64,9 @@ FallingGrainRun drop_one_grain(const ActiveSetOptions* active) {
       const std::int32_t i = e.index_of(id);
       run.x.push_back(e.x()[i]);
       run.y.push_back(e.y()[i]);
-      if (active) EXPECT_TRUE(e.is_active(id) || std::hypot(e.vx()[i], e.vy()[i]) == 0) << s;
+      if (active) {
+        EXPECT_TRUE(e.is_active(id) || std::hypot(e.vx()[i], e.vy()[i]) == 0) << s;
+      }
     }
   }
   if (active) {
