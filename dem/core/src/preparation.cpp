@@ -27,19 +27,26 @@ std::string choices(const Table& table) {
   return s;
 }
 
+// The value of an option's name, refused with the choices when unknown.
+template <class Table>
+auto value_named(const Table& table, const std::string& name, const char* what) {
+  for (const auto& [value, n] : table)
+    if (name == n) return value;
+  throw std::invalid_argument("unknown " + std::string(what) + " '" + name + "' (" + choices(table) + ")");
+}
+
+template <class Table, class Value>
+std::string name_of(const Table& table, Value v, const char* what) {
+  for (const auto& [value, n] : table)
+    if (v == value) return n;
+  throw std::logic_error("unnamed " + std::string(what));
+}
+
 }  // namespace
 
-Protocol parse_protocol(const std::string& name) {
-  for (const auto& [p, n] : protocol_table)
-    if (name == n) return p;
-  throw std::invalid_argument("unknown protocol '" + name + "' (" + choices(protocol_table) + ")");
-}
+Protocol parse_protocol(const std::string& name) { return value_named(protocol_table, name, "protocol"); }
 
-std::string protocol_name(Protocol p) {
-  for (const auto& [q, n] : protocol_table)
-    if (p == q) return n;
-  throw std::logic_error("unnamed protocol");
-}
+std::string protocol_name(Protocol p) { return name_of(protocol_table, p, "protocol"); }
 
 std::vector<std::string> protocol_names() {
   std::vector<std::string> names;
@@ -47,17 +54,9 @@ std::vector<std::string> protocol_names() {
   return names;
 }
 
-FlowRule parse_flow_rule(const std::string& name) {
-  for (const auto& [r, n] : flow_rule_table)
-    if (name == n) return r;
-  throw std::invalid_argument("unknown flow rule '" + name + "' (" + choices(flow_rule_table) + ")");
-}
+FlowRule parse_flow_rule(const std::string& name) { return value_named(flow_rule_table, name, "flow rule"); }
 
-std::string flow_rule_name(FlowRule r) {
-  for (const auto& [q, n] : flow_rule_table)
-    if (r == q) return n;
-  throw std::logic_error("unnamed flow rule");
-}
+std::string flow_rule_name(FlowRule r) { return name_of(flow_rule_table, r, "flow rule"); }
 
 double SizeLaw::mean_d2() const {
   if (d_max == d_min) return d_min * d_min;
