@@ -12,6 +12,7 @@ add_library(dem_analysis
   src/modes.cpp
   src/synthetic_packing.cpp
   src/micro.cpp
+  src/micro_sample.cpp
   src/coarse_fields.cpp)
 target_include_directories(dem_analysis PUBLIC include PRIVATE ${LAPACKE_INCLUDE_DIR})
 target_link_libraries(dem_analysis PUBLIC dem_core granular_io Eigen3::Eigen

@@ -3,7 +3,9 @@
 // non-zero exit and no output file.
 #include "dem_app/commands.hpp"
 #include "dem_core/snapshot.hpp"
+#include "dem_analysis/micro_sample.hpp"
 #include "dem_analysis/synthetic_packing.hpp"
+#include "dem_app/options.hpp"
 
 #include "granular_io/atomic_file.hpp"
 
@@ -59,6 +61,51 @@ TEST_F(AnalysisCommands, MicroWritesItsTables) {
   const std::string summary = read(out + "/micro_summary.csv");
   EXPECT_NE(summary.find("# command: dem-layer micro"), std::string::npos);
   EXPECT_NE(summary.find("\nGG,5,2,"), std::string::npos);  // one group of two snapshots
+}
+
+// A table without its command line (the inputs' names differ).
+std::string without_command(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.rfind("# command:", 0) != 0) out += line + "\n";
+  return out;
+}
+
+// Micro samples (what ensemble --save-micro keeps instead of snapshots) give
+// the tables of the snapshots they were made from, number for number; samples
+// made with other options are refused, not mixed.
+TEST_F(AnalysisCommands, MicroFromSamplesEqualsMicroFromSnapshots) {
+  const MicroSample made = micro_sample_of(read_snapshot(snapshot()), snapshot(), MicroOptions{});
+  const std::string sample = dir_ + "/layer.micro";
+  write_micro_sample(sample, made);
+  const MicroSample back = read_micro_sample(sample);
+  EXPECT_TRUE(is_micro_sample(sample));
+  EXPECT_FALSE(is_micro_sample(snapshot()));
+  EXPECT_EQ(back.micro.phi, made.micro.phi);
+  EXPECT_EQ(back.micro.fabric.lobes_deg, made.micro.fabric.lobes_deg);
+  EXPECT_EQ(back.micro.angle_density, made.micro.angle_density);
+  ASSERT_EQ(run(run_micro_command, {"micro", snapshot(), snapshot(), "--out", dir_ + "/from_snap", "--no-plot"}), 0);
+  ASSERT_EQ(run(run_micro_command, {"micro", sample, sample, "--out", dir_ + "/from_sample", "--no-plot"}), 0);
+  for (const char* f : {"micro_summary.csv", "micro_profiles.csv", "micro_angles.csv", "micro_mobilisation.csv"}) {
+    const std::string a = without_command(read(dir_ + "/from_snap/" + f)), b = without_command(read(dir_ + "/from_sample/" + f));
+    EXPECT_GT(a.size(), 200u) << f;
+    EXPECT_EQ(a, b) << f;
+  }
+  const std::string refused = dir_ + "/refused";
+  EXPECT_NE(run(run_micro_command, {"micro", sample, "--exclude-base", "2", "--out", refused, "--no-plot"}), 0);
+  EXPECT_FALSE(file_exists(refused + "/micro_summary.csv"));
+  // The same options in one string, as ensemble --micro-options takes them.
+  EXPECT_EQ(parse_micro_options("--exclude-base 2  --angle-bins 72").exclude_base, 2);
+  EXPECT_EQ(parse_micro_options("").angle_bins, MicroOptions{}.angle_bins);
+  for (const char* bad : {"--exclude-base -1", "--angle-bins", "--no-such 1", "--angle-bins 2"}) {
+    try {
+      parse_micro_options(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const UsageError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("--micro-options: ", 0), 0u) << e.what();
+    }
+  }
 }
 
 TEST_F(AnalysisCommands, ModesWritesSpectrumAndResponseShare) {

@@ -3,6 +3,7 @@
 // reuses the finished records untouched and gives the profiles of an
 // uninterrupted one; a rerun with another result-changing setting is refused.
 #include "dem_response/ensemble.hpp"
+#include "dem_analysis/micro_sample.hpp"
 #include "dem_response/resume.hpp"
 #include "dem_core/random.hpp"
 #include "granular_io/atomic_file.hpp"
@@ -131,5 +132,64 @@ TEST(Ensemble, RerunWithAnotherResultSettingIsRefusedNamingItAndBothValues) {
   EXPECT_EQ(s2.resumed, 1);
   EXPECT_EQ(mtime(record), record_time);
   EXPECT_EQ(read_profile(profile).header.number("w_over_d"), 8);
+  std::filesystem::remove_all(dir);
+}
+
+// --save-snapshots (of the first snapshot_count) and --save-micro write files
+// derived from the packings; a finished static realization that lacks one, or
+// whose micro sample was made with other options, is prepared again (its
+// seed gives the same packing) and only that file is written: the record and
+// the other files stay as they are, byte for byte.
+TEST(Ensemble, MissingSnapshotsAndMicroSamplesArePreparedAgainFromTheirSeeds) {
+  const std::string dir = fresh_dir("derived");
+  EnsembleOptions o = small_ensemble(dir, 3, 2);
+  o.save_snapshots = true;
+  o.snapshot_count = 2;
+  o.save_micro = true;
+  o.micro.exclude_base = o.micro.exclude_surface = 1;  // a 120-grain layer is about 5 <d> thick
+  const EnsembleSummary first = run_ensemble(o);
+  ASSERT_EQ(first.at_rest, 3);
+  EXPECT_EQ(first.prepared_again, 0);
+  const auto snap = [&](int r) { return dir + "/snapshots/r00000" + std::to_string(r) + ".snap"; };
+  const auto micro = [&](int r) { return dir + "/micro/r00000" + std::to_string(r) + ".txt"; };
+  const auto record = [&](int r) { return dir + "/realizations/r00000" + std::to_string(r) + ".txt"; };
+  EXPECT_TRUE(file_exists(snap(0)));
+  EXPECT_TRUE(file_exists(snap(1)));
+  EXPECT_FALSE(file_exists(snap(2)));  // r >= snapshot_count
+  const std::string snap1 = slurp(snap(1)), micro0 = slurp(micro(0)), micro2 = slurp(micro(2)), record1 = slurp(record(1));
+  const auto record_time = mtime(record(1)), micro2_time = mtime(micro(2));
+  EXPECT_EQ(run_ensemble(o).prepared_again, 0);  // nothing lacking: nothing prepared
+
+  std::filesystem::remove(snap(1));
+  std::filesystem::remove(micro(0));
+  const EnsembleSummary again = run_ensemble(o);
+  EXPECT_EQ(again.resumed, 3);
+  EXPECT_EQ(again.prepared_again, 2);
+  EXPECT_EQ(slurp(snap(1)), snap1);
+  EXPECT_EQ(slurp(micro(0)), micro0);
+  EXPECT_EQ(slurp(record(1)), record1);
+  EXPECT_EQ(mtime(record(1)), record_time);
+  EXPECT_EQ(mtime(micro(2)), micro2_time);
+
+  // Samples of other options are made again with this run's.
+  EnsembleOptions other = o;
+  other.micro.profile_bin = 2;
+  EXPECT_EQ(run_ensemble(other).prepared_again, 3);
+  EXPECT_EQ(read_micro_sample(micro(2)).options.profile_bin, 2);
+
+  // A record that its seed does not reproduce is refused, naming the realization.
+  std::string text = slurp(record(0));
+  const auto at = text.find("# h: ");
+  text.replace(at, text.find('\n', at) - at, "# h: 1.5");
+  write_file_atomically(record(0), [&](std::ostream& out) { out << text; });
+  std::filesystem::remove(micro(0));
+  try {
+    run_ensemble(o);
+    FAIL() << "a record that its seed does not reproduce was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("realization 0 of " + dir), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("differs from its record (h "), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(file_exists(micro(0)));
   std::filesystem::remove_all(dir);
 }

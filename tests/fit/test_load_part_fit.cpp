@@ -3,6 +3,7 @@
 // theta = 90 one; each alone is fitted like a profile at any theta.
 #include "fit_test_support.hpp"
 
+#include "fit_core/fit_report.hpp"
 #include "fit_core/orthotropic_fit.hpp"
 
 #include <gtest/gtest.h>
@@ -80,5 +81,25 @@ TEST(LoadPartFit, ThetaMustMatchThePart) {
     } catch (const std::runtime_error& e) {
       EXPECT_EQ(std::string(e.what()).rfind("bad.csv: ", 0), 0u) << e.what();
     }
+  }
+}
+
+// orthofit --profiles-out: the fitted part keeps its load_part, so the fitted
+// R_t (theta 90) reads back as a profile set like the data it was fitted to.
+TEST(LoadPartFit, FittedPartsKeepTheirLoadPart) {
+  const OrthotropicMaterial truth{0.3, 0.6, 0.3, 20};
+  const Parts p = parts_of(truth);
+  for (const Profile& part : {p.normal, p.tangential}) {
+    const ProfileSet data({part}, {part.header.get("load_part")});
+    ProfileMisfit misfit(data, layer_model_factory("spectral"));
+    FitRun run;
+    run.result = fit_spectral(data);
+    run.inputs = {"part.csv"};
+    const std::vector<Profile> fitted = fitted_profiles(misfit, run);
+    ASSERT_EQ(fitted.size(), 1u);
+    EXPECT_EQ(fitted[0].header.get("load_part"), part.header.get("load_part"));
+    const ProfileSet again(fitted, {"fitted.csv"});
+    const SumRuleCheck c = again.check_sum_rules().front();
+    EXPECT_EQ(c.expected_tn, part.header.get("load_part") == "tangential" ? 1.0 : 0.0);
   }
 }

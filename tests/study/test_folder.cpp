@@ -113,7 +113,10 @@ TEST(StudyFolder, DryRunShowsStatesCommandsAndAnEstimateFromRecords) {
   for (const auto& s : plan.stages) EXPECT_NE(text.find(f.path(s)), std::string::npos) << s.folder;
   EXPECT_NE(text.find("1/4 realizations"), std::string::npos) << text;
   EXPECT_NE(text.find("mpirun -np 3 /bin/dem-layer ensemble --protocol GG --alpha 10"), std::string::npos) << text;
-  EXPECT_NE(text.find("--threads 1 --out " + f.path(e10) + " --save-snapshots"), std::string::npos) << text;
+  // The ensembles write what micro and modes read: micro samples, the first snapshot.
+  EXPECT_NE(text.find("--threads 1 --out " + f.path(e10) + " --save-micro --save-snapshots --snapshot-count 1"),
+            std::string::npos)
+      << text;
   EXPECT_NE(text.find("0 of " + std::to_string(plan.stages.size()) + " stages done"), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(p.output_folder + "/study.prm")) << "a dry run writes nothing";
 }

@@ -120,3 +120,28 @@ TEST(StudyParameters, AMissingFileIsNamed) {
     EXPECT_NE(std::string(e.what()).find("/no/such/study.prm"), std::string::npos);
   }
 }
+
+// run --set: entries changed after the file, checked like its own lines; the
+// paper preset grown in steps (fewer packings first, the critical scan later).
+TEST(StudyParameters, OverridesChangeEntriesAfterTheFile) {
+  const std::string paper = std::string(GRANULAR_STUDY_PRESETS) + "/paper.prm";
+  const StudyParameters p = read_parameters(paper, " ensembles/realizations = 12 ;critical angle/enabled=false;");
+  const StudyParameters q = read_parameters(paper);
+  EXPECT_EQ(p.realizations, 12);
+  EXPECT_FALSE(p.critical);
+  EXPECT_EQ(q.realizations, 100);
+  EXPECT_TRUE(q.critical);
+  EXPECT_EQ(p.alphas_of("GG"), q.alphas_of("GG"));
+  EXPECT_EQ(read_parameters(paper, "DEM/mu = 0.1").mu, 0.1);
+  for (const char* bad : {"ensembles/realizations", "ensembles/no such = 1", "nowhere/realizations = 1",
+                          "ensembles/realizations = many", "critical angle/enabled = maybe"}) {
+    try {
+      read_parameters(paper, bad);
+      ADD_FAILURE() << "accepted --set '" << bad << "'";
+    } catch (const ParameterError& e) {
+      const std::string msg = e.what();
+      EXPECT_EQ(msg.rfind("--set '", 0), 0u) << msg;
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    }
+  }
+}

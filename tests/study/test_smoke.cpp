@@ -139,4 +139,25 @@ end
       EXPECT_EQ(e.last_write_time(), all_times.at(e.path().string())) << e.path();
     }
   EXPECT_EQ(grown, 2);
+
+  // A checkout keeps the records, not the snapshots or micro samples: with
+  // those gone and micro and modes to redo, the ensembles prepare the packings
+  // again first, and the tables come out the same.
+  std::map<std::string, std::string> tables;
+  for (const char* area : {"micro", "modes"})
+    for (const auto& e : fs::directory_iterator(dir.file(std::string("out/") + area))) {
+      for (const char* f : {"/micro_summary.csv", "/modes_summary.csv"})
+        if (fs::exists(e.path().string() + f)) tables[e.path().string() + f] = read_file(e.path().string() + f);
+      fs::remove(e.path() / "stage.key");
+    }
+  ASSERT_GE(tables.size(), 2u);  // micro and modes of alpha 0 at least
+  // alpha 0 loses its micro samples, alpha 10 its snapshots.
+  for (const auto& e : fs::directory_iterator(dir.file("out/ensembles")))
+    fs::remove_all(e.path() / (e.path().filename().string().rfind("GG_alpha0-", 0) == 0 ? "micro" : "snapshots"));
+  ASSERT_EQ(run(cmd + " > " + dir.file("run5.txt") + " 2>&1"), 0) << read_file(dir.file("run5.txt"));
+  const std::string fifth = read_file(dir.file("run5.txt"));
+  EXPECT_NE(fifth.find("4 stages run"), std::string::npos) << fifth;
+  EXPECT_NE(fifth.find("again for their micro samples"), std::string::npos) << fifth;
+  EXPECT_NE(fifth.find("again for their snapshots"), std::string::npos) << fifth;
+  for (const auto& [path, text] : tables) EXPECT_EQ(read_file(path), text) << path;
 }

@@ -24,11 +24,21 @@ int ensemble_main(int argc, const char* const* argv) {
   progress.declare(cl);
   cl.option("realizations", "number of independent packings", eo.realizations);
   cl.option("threads", "threads per process", eo.threads);
-  cl.flag("save-snapshots", "keep every packing in OUT/snapshots/", eo.save_snapshots);
+  std::string micro_options;
+  cl.flag("save-snapshots", "keep the packings in OUT/snapshots/ (r000123.snap)", eo.save_snapshots);
+  cl.option("snapshot-count", "with --save-snapshots, keep only those of realizations r < N (0: all)",
+            eo.snapshot_count);
+  cl.flag("save-micro", "write the microstructure of each static packing to OUT/micro/ (a few kB each; dem-layer micro\n"
+          "aggregates them without the snapshots)", eo.save_micro);
+  cl.option("micro-options", "dem-layer micro's options for those samples, in one word:\n"
+            "--micro-options=\"--exclude-base 2 --exclude-surface 2\"",
+            micro_options);
   cl.option("out", "output folder (restart with the same command to resume)", eo.out_dir);
   if (!cl.parse(argc, argv)) return 0;
   if (eo.realizations < 1) throw UsageError("--realizations must be >= 1");
   if (eo.threads < 1) throw UsageError("--threads must be >= 1");
+  if (eo.snapshot_count < 0) throw UsageError("--snapshot-count must be >= 0");
+  eo.micro = parse_micro_options(micro_options);
   eo.prepare = pa.get();
   eo.setup = ra.get();
   require_writable_output(eo.out_dir, "--out", true);
@@ -37,7 +47,9 @@ int ensemble_main(int argc, const char* const* argv) {
   const EnsembleSummary s = run_resumable("ensemble", "realizations", progress, eo, run_ensemble);
   if (mpi_rank() == 0) {
     std::cout << "realizations: " << s.realizations << " (" << s.at_rest << " static, " << s.realizations - s.at_rest
-              << " flowing, " << s.resumed << " resumed)\nresponses: " << s.responses << " accepted, " << s.discarded
+              << " flowing, " << s.resumed << " resumed";
+    if (s.prepared_again > 0) std::cout << ", " << s.prepared_again << " of them prepared again for their snapshot or micro sample";
+    std::cout << ")\nresponses: " << s.responses << " accepted, " << s.discarded
               << " discarded\n";
     for (const auto& f : s.profile_files) std::cout << "wrote " << f << "\n";
   }

@@ -1,8 +1,9 @@
-// dem-layer micro SNAPSHOTS... --out DIR: per-snapshot and ensemble tables of
+// dem-layer micro INPUTS... --out DIR: per-snapshot and ensemble tables of
 // the microstructure (micro.hpp), grouped by (preparation, alpha).
 #include "dem_app/commands.hpp"
 #include "dem_app/options.hpp"
 #include "dem_analysis/micro.hpp"
+#include "dem_analysis/micro_sample.hpp"
 #include "dem_core/snapshot.hpp"
 #include "statistics.hpp"
 
@@ -24,15 +25,8 @@ namespace granular::dem {
 
 namespace {
 
-struct Sample {
-  std::string file, preparation, seed;
-  double alpha_deg;
-  SnapshotMicro micro;
-};
-
-std::string preparation_of(const Packing& p) {
-  return p.meta.get_or("protocol", p.meta.get_or("preparation", "unknown"));
-}
+// A sample's file is the path it was read from (snapshot or micro sample).
+using Sample = MicroSample;
 
 // Angle difference reduced to (-90, 90] (orientations are defined mod 180).
 double half_turn_difference(double a, double b) {
@@ -52,12 +46,10 @@ Header table_header(const std::string& kind, const MicroOptions& o, const std::v
   h.set("kind", kind);
   h.set("source", "dem");
   h.set("n_snapshots", samples.size());
-  h.set("exclude_base_over_d", o.exclude_base);
-  h.set("exclude_surface_over_d", o.exclude_surface);
-  h.set("profile_bin_over_d", o.profile_bin);
+  const Header options = micro_options_header(o);
+  for (const auto& [key, value] : options.entries()) h.set(key, value);
   h.set("contact_rule", "listed with fn > 0");
   h.set("rattler_rule", "pushed down by less than rattler_load m g, then fewer than 2 contacts with non-rattlers, iterated");
-  h.set("rattler_load", o.rattler_load);
   h.set("angle_convention", "contact normal from n, positive toward +t, both orientations counted");
   std::string seeds;
   for (const Sample& s : samples) seeds += (seeds.empty() ? "" : " ") + s.seed;
@@ -72,7 +64,7 @@ void write_snapshot_table(const std::string& path, Header header, const std::vec
                               "theta2_deg", "a4", "theta4_deg", "lobe1_deg", "lobe2_deg", "gap1_deg", "gap2_deg"});
   for (const Sample& s : samples) {
     const SnapshotMicro& m = s.micro;
-    t.row().add(s.file).add(s.preparation).add(s.alpha_deg).add(m.h).add(m.phi).add(m.Z).add(m.Z_star);
+    t.row().add(s.source).add(s.preparation).add(s.alpha_deg).add(m.h).add(m.phi).add(m.Z).add(m.Z_star);
     t.add(m.rattler_fraction).add(double(m.bulk_grains)).add(double(m.bulk_contacts)).add(m.mobilisation);
     t.add(m.above_09).add(m.at_threshold).add(m.fabric.a2).add(m.fabric.theta2_deg).add(m.fabric.a4);
     t.add(m.fabric.theta4_deg).add(m.fabric.lobes_deg[0]).add(m.fabric.lobes_deg[1]);
@@ -154,42 +146,43 @@ double bin_or_nan(const std::vector<double>& v, std::size_t b) { return b < v.si
 int micro_main(int argc, const char* const* argv) {
   std::vector<std::string> files;
   std::string out;
-  MicroOptions o;
   bool no_plot = false;
   CommandLine cl("dem-layer micro",
                  "Microstructure of static layers: phi and Z in the bulk and versus height, Z* without rattlers,\n"
                  "friction mobilisation, contact-angle distribution and its 4th-order Fourier fit.  Writes\n"
                  "micro_snapshots.csv, micro_summary.csv (ensemble per preparation and alpha, with standard\n"
                  "errors), micro_profiles.csv, micro_angles.csv, micro_mobilisation.csv and PNG figures.");
-  cl.positional("SNAPSHOTS", "packing snapshot files (dem-layer prepare)", files, 1);
+  cl.positional("INPUTS", "packing snapshots (dem-layer prepare, ensemble --save-snapshots) or micro samples\n"
+                "(ensemble --save-micro; computed with this run's options)", files, 1);
   cl.option("--out", "output folder", out);
-  cl.option("--exclude-base", "band above the base left out of the bulk, in <d>", o.exclude_base);
-  cl.option("--exclude-surface", "band below the surface left out of the bulk, in <d>", o.exclude_surface);
-  cl.option("--profile-bin", "height bin of the profiles, in <d>", o.profile_bin);
-  cl.option("--rattler-load", "a grain pushed down by less than this times its weight carries only its weight",
-            o.rattler_load);
-  cl.option("--angle-bins", "bins of the contact-angle histogram over 360 deg", o.angle_bins);
-  cl.option("--mobilisation-bins", "bins of the |ft|/(mu fn) histogram on [0, 1]", o.mobilisation_bins);
+  MicroArgs micro;
+  micro.declare(cl);
   cl.flag("--no-plot", "do not draw the PNG figures", no_plot);
   ProgressArgs progress;
   progress.declare(cl);
   if (!cl.parse(argc, argv)) return 0;
   if (out.empty()) throw UsageError("--out DIR is required");
-  if (!(o.exclude_base >= 0) || !(o.exclude_surface >= 0) || !(o.profile_bin > 0) || !(o.rattler_load >= 0) ||
-      o.angle_bins < 4 || o.mobilisation_bins < 1)
-    throw UsageError("exclusion bands and the rattler load must be >= 0, bins positive (angle bins >= 4)");
+  const MicroOptions o = micro.get();
   require_writable_output(out, "--out", true);
 
   ProgressReporter reporter("micro", "snapshots", progress.get());
   std::vector<Sample> samples;
   for (std::size_t k = 0; k < files.size(); ++k) {
-    const Packing p = read_static_snapshot(files[k]);
-    Sample s{files[k], preparation_of(p), p.meta.get_or("seed", "unknown"), p.alpha_deg, {}};
-    try {
-      s.micro = analyse_microstructure(p, o);
-    } catch (const std::exception& e) {
-      throw std::runtime_error(files[k] + ": " + e.what());
+    Sample s;
+    if (is_micro_sample(files[k])) {
+      s = read_micro_sample(files[k]);
+      const std::string differs = micro_options_difference(s.options, o);
+      if (!differs.empty())
+        throw std::runtime_error(files[k] + ": computed with other options, " + differs +
+                                 ": give this run the sample's options, or recompute it");
+    } else {
+      try {
+        s = micro_sample_of(read_static_snapshot(files[k]), files[k], o);
+      } catch (const std::exception& e) {
+        throw std::runtime_error(files[k] + ": " + e.what());
+      }
     }
+    s.source = files[k];
     samples.push_back(std::move(s));
     reporter.update(long(k + 1), long(files.size()));
   }

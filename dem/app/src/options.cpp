@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 #include <unistd.h>
 #include <variant>
@@ -166,6 +167,42 @@ void require_writable_output(const std::string& path, const std::string& option,
     throw UsageError(option + " '" + path + "': '" + folder.string() + "' is not a folder");
   if (::access(folder.c_str(), W_OK | X_OK) != 0)
     throw UsageError(option + " '" + path + "': folder '" + folder.string() + "' is not writable");
+}
+
+void MicroArgs::declare(CommandLine& cl) {
+  cl.option("exclude-base", "band above the base left out of the bulk, in <d>", o.exclude_base);
+  cl.option("exclude-surface", "band below the surface left out of the bulk, in <d>", o.exclude_surface);
+  cl.option("profile-bin", "height bin of the profiles, in <d>", o.profile_bin);
+  cl.option("rattler-load", "a grain pushed down by less than this times its weight carries only its weight",
+            o.rattler_load);
+  cl.option("angle-bins", "bins of the contact-angle histogram over 360 deg", o.angle_bins);
+  cl.option("mobilisation-bins", "bins of the |ft|/(mu fn) histogram on [0, 1]", o.mobilisation_bins);
+}
+
+MicroOptions MicroArgs::get() const {
+  if (!(o.exclude_base >= 0) || !(o.exclude_surface >= 0) || !(o.profile_bin > 0) || !(o.rattler_load >= 0) ||
+      o.angle_bins < 4 || o.mobilisation_bins < 1)
+    throw UsageError("exclusion bands and the rattler load must be >= 0, bins positive (angle bins >= 4)");
+  return o;
+}
+
+MicroOptions parse_micro_options(const std::string& words) {
+  std::vector<std::string> argv{"--micro-options"};
+  std::istringstream in(words);
+  for (std::string w; in >> w;) argv.push_back(w);
+  std::vector<const char*> c;
+  for (const auto& a : argv) c.push_back(a.c_str());
+  CommandLine cl("--micro-options", "the options of dem-layer micro's statistics");
+  MicroArgs m;
+  m.declare(cl);
+  bool no_plot = false;  // dem-layer micro's own flag: accepted, so that its options pass as they are
+  cl.flag("no-plot", "no effect here", no_plot);
+  try {
+    if (!cl.parse(int(c.size()), c.data())) throw UsageError("--help is not one of them");
+    return m.get();
+  } catch (const UsageError& e) {
+    throw UsageError(std::string("--micro-options: ") + e.what());
+  }
 }
 
 void ProgressArgs::declare(CommandLine& cl) { cl.flag("quiet", "no progress lines on stderr", quiet); }

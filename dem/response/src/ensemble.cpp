@@ -1,5 +1,6 @@
 #include "dem_response/ensemble.hpp"
 
+#include "dem_analysis/micro_sample.hpp"
 #include "dem_response/parallel.hpp"
 #include "dem_response/response_settings.hpp"
 #include "dem_response/resume.hpp"
@@ -282,10 +283,64 @@ std::vector<std::string> write_profiles(const std::string& dir, const std::vecto
 
 namespace {
 
-std::string record_path(const std::string& dir, int r) {
-  char name[32];
-  std::snprintf(name, sizeof name, "r%06d.txt", r);
-  return dir + "/realizations/" + name;
+// dir/sub/r000123.ext
+std::string realization_file(const std::string& dir, const char* sub, int r, const char* ext) {
+  char name[40];
+  std::snprintf(name, sizeof name, "/r%06d.%s", r, ext);
+  return dir + "/" + sub + name;
+}
+std::string record_path(const std::string& dir, int r) { return realization_file(dir, "realizations", r, "txt"); }
+
+// The snapshot and micro sample of a realization, as EnsembleOptions asks for them.
+class DerivedFiles {
+public:
+  explicit DerivedFiles(const EnsembleOptions& o) : o_(o) {
+    if (o.save_snapshots) make_directories(o.out_dir + "/snapshots");
+    if (o.save_micro) make_directories(o.out_dir + "/micro");
+  }
+  // What a finished static realization still lacks (a micro sample made
+  // with other options, or unreadable, counts as lacking).
+  bool lacking(int r) const { return (wants_snapshot(r) && !file_exists(snapshot(r))) || (o_.save_micro && !micro_current(r)); }
+  void write(int r, const PrepareOptions& po, const Packing& packing, bool at_rest) const {
+    Packing snap = packing;
+    snap.meta.set("command", o_.command);
+    snap.meta.set("realization", r);
+    add_missing_settings(snap, preparation_settings(po));
+    if (wants_snapshot(r) && !file_exists(snapshot(r))) write_snapshot(snapshot(r), snap);
+    if (o_.save_micro && at_rest && !micro_current(r)) {
+      Header extra;
+      extra.set("realization", r);
+      extra.set("command", o_.command);
+      try {
+        write_micro_sample(micro(r), micro_sample_of(snap, record_path(o_.out_dir, r), o_.micro), extra);
+      } catch (const std::exception& e) {
+        throw std::runtime_error("micro sample of realization " + std::to_string(r) + ": " + e.what());
+      }
+    }
+  }
+
+private:
+  const EnsembleOptions& o_;
+  bool wants_snapshot(int r) const { return o_.save_snapshots && (o_.snapshot_count <= 0 || r < o_.snapshot_count); }
+  std::string snapshot(int r) const { return realization_file(o_.out_dir, "snapshots", r, "snap"); }
+  std::string micro(int r) const { return realization_file(o_.out_dir, "micro", r, "txt"); }
+  bool micro_current(int r) const {
+    if (!file_exists(micro(r))) return false;
+    try {
+      return micro_options_difference(read_micro_sample(micro(r)).options, o_.micro).empty();
+    } catch (const std::runtime_error&) {
+      return false;
+    }
+  }
+};
+
+// A finished realization prepared again must be the packing its record describes.
+void require_same_packing(const RealizationRecord& rec, const Preparation& prep, const std::string& dir) {
+  if (prep.status == RelaxStatus::at_rest && prep.h == rec.h && prep.packing.width == rec.width) return;
+  throw std::runtime_error("realization " + std::to_string(rec.index) + " of " + dir +
+                           ", prepared again for its snapshot or micro sample, differs from its record (h " +
+                           format_double(prep.h) + " vs " + format_double(rec.h) +
+                           "): the record was made by another build; run without --save-snapshots and --save-micro");
 }
 
 // The records in dir/realizations (r000123.txt; temporaries are not records),
@@ -337,7 +392,7 @@ EnsembleSummary run_ensemble(const EnsembleOptions& o) {
   const Header settings = ensemble_fingerprint(o.prepare, o.setup);
   std::map<int, RealizationRecord> finished = finished_records(o.out_dir, settings);
   make_directories(o.out_dir + "/realizations");
-  if (o.save_snapshots) make_directories(o.out_dir + "/snapshots");
+  const DerivedFiles derived(o);
   std::mutex progress_mutex;
   int done = 0, mine_total = 0, mine_finished = 0;
   for (int r = mpi_rank(); r < o.realizations; r += mpi_size()) ++mine_total, mine_finished += finished.count(r);
@@ -348,12 +403,21 @@ EnsembleSummary run_ensemble(const EnsembleOptions& o) {
   std::string local_error;
   try {
     run_jobs(o.realizations, o.threads, [&](int r) {
-      if (finished.count(r)) return;
+      const auto old = finished.find(r);
+      const bool again = old != finished.end();
+      if (again && !(old->second.at_rest && derived.lacking(r))) return;
       const auto t0 = std::chrono::steady_clock::now();
       PrepareOptions po = o.prepare;
       po.seed = derive_seed(o.prepare.seed, std::uint64_t(r));
       po.progress = nullptr;
       const Preparation prep = prepare_layer(po);
+      if (again) {
+        require_same_packing(old->second, prep, o.out_dir);
+        derived.write(r, po, prep.packing, true);
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        ++summary.prepared_again;
+        return;
+      }
       RealizationRecord rec;
       rec.F0 = o.setup.response.F0;
       if (prep.status == RelaxStatus::at_rest) {
@@ -367,15 +431,7 @@ EnsembleSummary run_ensemble(const EnsembleOptions& o) {
       rec.h = prep.h;
       rec.width = prep.packing.width;
       rec.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (o.save_snapshots) {
-        char name[32];
-        std::snprintf(name, sizeof name, "/snapshots/r%06d.snap", r);
-        Packing snap = prep.packing;
-        snap.meta.set("command", o.command);
-        snap.meta.set("realization", r);
-        add_missing_settings(snap, preparation_settings(po));
-        write_snapshot(o.out_dir + name, snap);
-      }
+      derived.write(r, po, prep.packing, rec.at_rest);
       write_record(record_path(o.out_dir, r), rec);
       std::lock_guard<std::mutex> lock(progress_mutex);
       ++done;

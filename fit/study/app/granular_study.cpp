@@ -36,9 +36,10 @@ std::string preset_path(const std::string& name) {
   return path;
 }
 
-// The parameter file of run and report; --out and --bin-dir override it.
-StudyParameters load(const std::string& prm, const std::string& out, const std::string& bin_dir) {
-  StudyParameters p = read_parameters(prm);
+// The parameter file of run and report; --set, --out and --bin-dir override it.
+StudyParameters load(const std::string& prm, const std::string& out, const std::string& bin_dir,
+                     const std::string& overrides = "") {
+  StudyParameters p = read_parameters(prm, overrides);
   if (!out.empty()) p.output_folder = out;
   if (!bin_dir.empty()) p.bin_dir = bin_dir;
   return p;
@@ -49,10 +50,13 @@ int cmd_run(int argc, const char* const* argv) {
                  "Runs the study of a parameter file: every stage not yet done (critical scan, DEM ensembles,\n"
                  "fits, micro, modes), then the report.  Rerun the same command to resume after an interruption.");
   std::vector<std::string> prm;
-  std::string preset, out, bin_dir;
+  std::string preset, out, bin_dir, overrides;
   bool dry_run = false, quiet = false;
   cl.positional("PRM", "parameter file (granular-study print-parameters writes a documented default)", prm, 0);
   cl.option("preset", "a shipped parameter file instead of PRM: quick or paper", preset);
+  cl.option("set", "entries to change, 'subsection/entry = value' separated by ';', e.g.\n"
+            "\"ensembles/realizations = 12; critical angle/enabled = false\" (the run's study.prm records them)",
+            overrides);
   cl.option("out", "output folder (overrides 'output folder' of the file)", out);
   cl.option("bin-dir", "folder of dem-layer and orthofit (default: beside granular-study)", bin_dir);
   cl.flag("dry-run", "print the plan (stages, commands, folders, what is done) and its estimated time; run nothing",
@@ -61,7 +65,7 @@ int cmd_run(int argc, const char* const* argv) {
   if (!cl.parse(argc, argv)) return 0;
   if (prm.size() + !preset.empty() != 1) throw UsageError("give one parameter file or --preset NAME");
   RunRequest r;
-  r.parameters = load(preset.empty() ? prm[0] : preset_path(preset), out, bin_dir);
+  r.parameters = load(preset.empty() ? prm[0] : preset_path(preset), out, bin_dir, overrides);
   r.tools = Tools::find(r.parameters.bin_dir, self_path());
   r.dry_run = dry_run;
   r.quiet = quiet;

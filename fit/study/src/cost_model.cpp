@@ -1,5 +1,6 @@
 #include "granular_study/cost_model.hpp"
 
+#include "granular_io/atomic_file.hpp"
 #include "granular_io/command_line.hpp"
 
 #include <algorithm>
@@ -80,6 +81,14 @@ Estimate CostModel::remaining(std::size_t i) const {
   std::snprintf(basis, sizeof basis, "model x %.2f (calibrated on %d records)", calibration_, calibration_records_);
   e.basis = calibration_records_ > 0 ? basis : "model";
   const double n = p_.grains / 1000.0;
+  // Packings prepared again for the micro samples or snapshots a micro or modes stage lacks.
+  const auto again = [&](const Stage& m) {
+    const Stage& ens = plan_.stages[m.inputs.at(0)];
+    const auto files = m.kind == StageKind::micro ? folder_.micro_samples(ens) : folder_.snapshots(ens, p_.modes_snapshots);
+    int missing = 0;
+    for (const auto& f : files) missing += !file_exists(f);
+    return missing * calibration_ * preparation_seconds(ens.preparation, p_.grains) / parallel_;
+  };
   const auto ensemble_packing = [&](const Stage& ens) {
     const auto own = folder_.record_costs(ens);
     if (!own.empty()) {
@@ -114,12 +123,12 @@ Estimate CostModel::remaining(std::size_t i) const {
       break;
     }
     case StageKind::micro:
-      e.seconds = program_overhead + 0.02 * n * p_.realizations;
+      e.seconds = program_overhead + 0.02 * n * p_.realizations + again(s);
       e.basis = "model";
       break;
     case StageKind::modes: {
       const int left = std::max(0, p_.modes_snapshots - folder_.finished_mode_snapshots(s));
-      e.seconds = program_overhead + left * (0.5 + 2.9 * n * n * n);
+      e.seconds = program_overhead + left * (0.5 + 2.9 * n * n * n) + again(s);
       e.basis = "model";
       break;
     }

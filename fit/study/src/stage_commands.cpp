@@ -2,6 +2,7 @@
 
 #include "granular_io/atomic_file.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 namespace fs = std::filesystem;
@@ -53,6 +54,30 @@ void append_from(std::vector<std::string>& argv, const std::vector<std::string>&
   argv.insert(argv.end(), args.begin() + long(first), args.end());
 }
 
+bool modes_of(const StudyParameters& p, const std::string& preparation) {
+  return p.modes && std::find(p.modes_preparations.begin(), p.modes_preparations.end(), preparation) !=
+                        p.modes_preparations.end();
+}
+
+// dem-layer ensemble for stage e, with the files the micro and modes stages
+// read: a micro sample of every static packing (with the micro stage's
+// options), the snapshots of the first realizations for the modes.
+std::vector<std::string> ensemble_argv(const Stage& e, const StudyParameters& p, const Tools& tools,
+                                       const std::string& dir) {
+  std::vector<std::string> argv = launched(p, tools.dem_layer);
+  append_from(argv, e.key_args, 1);
+  append_from(argv, e.extent_args, 0);
+  argv.insert(argv.end(), {"--threads", std::to_string(p.threads), "--out", dir});
+  if (p.micro) {
+    argv.push_back("--save-micro");
+    // One word with '=': the value starts with "--".
+    if (!p.micro_options.empty()) argv.push_back("--micro-options=" + p.micro_options);
+  }
+  if (modes_of(p, e.preparation))
+    argv.insert(argv.end(), {"--save-snapshots", "--snapshot-count", std::to_string(p.modes_snapshots)});
+  return argv;
+}
+
 }  // namespace
 
 Invocation invocation_of(std::size_t i, const StudyPlan& plan, const StudyParameters& p, const Tools& tools,
@@ -80,11 +105,7 @@ Invocation invocation_of(std::size_t i, const StudyPlan& plan, const StudyParame
       inv.argv.push_back(dir + "/scan.csv");
       break;
     case StageKind::ensemble:
-      inv.argv = launched(p, tools.dem_layer);
-      append_from(inv.argv, s.key_args, 1);
-      append_from(inv.argv, s.extent_args, 0);
-      inv.argv.insert(inv.argv.end(), {"--threads", threads, "--out", dir});
-      if (p.micro || p.modes) inv.argv.push_back("--save-snapshots");
+      inv.argv = ensemble_argv(s, p, tools, dir);
       if (!p.ensembles) {
         inv.state = Invocation::State::waiting;
         inv.note = "ensembles are disabled in the parameters";
@@ -95,18 +116,21 @@ Invocation invocation_of(std::size_t i, const StudyPlan& plan, const StudyParame
       const Stage& e = plan.stages[s.inputs.at(0)];
       inv.argv = {tools.dem_layer, s.key_args[1]};
       if (!pending.empty()) {
-        inv.argv.push_back(waiting("<static snapshots of " + e.folder + ">"));
+        inv.argv.push_back(waiting("<static packings of " + e.folder + ">"));
       } else {
-        std::vector<std::string> snaps = folder.static_snapshots(e);
-        if (s.kind == StageKind::modes && int(snaps.size()) > p.modes_snapshots) snaps.resize(std::size_t(p.modes_snapshots));
-        if (snaps.empty()) {
-          inv.state = Invocation::State::nothing_to_do;
-          inv.note = folder.static_realizations(e).empty()
-                         ? "every layer of " + e.folder + " flowed"
-                         : e.folder + " has static layers but no snapshots (it ran with micro and modes off): "
-                                      "delete it to recompute it with snapshots";
+        const std::vector<std::string> files =
+            s.kind == StageKind::micro ? folder.micro_samples(e) : folder.snapshots(e, p.modes_snapshots);
+        for (const auto& f : files) inv.missing_inputs += !file_exists(f);
+        if (inv.missing_inputs > 0) {
+          inv.before = ensemble_argv(e, p, tools, folder.path(e));
+          inv.note = "first prepares " + std::to_string(inv.missing_inputs) + " packing(s) of " + e.folder +
+                     " again for their " + (s.kind == StageKind::micro ? "micro samples" : "snapshots");
         }
-        inv.argv.insert(inv.argv.end(), snaps.begin(), snaps.end());
+        if (files.empty()) {
+          inv.state = Invocation::State::nothing_to_do;
+          inv.note = "every layer of " + e.folder + " flowed";
+        }
+        inv.argv.insert(inv.argv.end(), files.begin(), files.end());
       }
       inv.argv.insert(inv.argv.end(), {"--out", dir});
       append_from(inv.argv, s.key_args, 2);

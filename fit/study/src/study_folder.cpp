@@ -95,12 +95,16 @@ std::vector<int> StudyFolder::static_realizations(const Stage& e) const {
   return v;
 }
 
-std::vector<std::string> StudyFolder::static_snapshots(const Stage& e) const {
+std::vector<std::string> StudyFolder::micro_samples(const Stage& e) const {
   std::vector<std::string> v;
-  for (int r : static_realizations(e)) {
-    const std::string snap = path(e) + "/snapshots/" + record_name(r, "snap");
-    if (file_exists(snap)) v.push_back(snap);
-  }
+  for (int r : static_realizations(e)) v.push_back(path(e) + "/micro/" + record_name(r, "txt"));
+  return v;
+}
+
+std::vector<std::string> StudyFolder::snapshots(const Stage& e, int count) const {
+  std::vector<std::string> v;
+  for (int r : static_realizations(e))
+    if (r < count) v.push_back(path(e) + "/snapshots/" + record_name(r, "snap"));
   return v;
 }
 

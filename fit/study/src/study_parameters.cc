@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 namespace granular::study {
 
@@ -168,7 +169,38 @@ const std::vector<double>& StudyParameters::alphas_of(const std::string& prepara
   return it == alpha.end() ? no_alpha() : it->second;
 }
 
-StudyParameters read_parameters(const std::string& path) {
+namespace {
+
+// Each "a/b/entry = value" of overrides (';'-separated) set in prm.
+void apply_overrides(ParameterHandler& prm, const std::string& overrides) {
+  std::istringstream items(overrides);
+  for (std::string item; std::getline(items, item, ';');) {
+    const auto trim = [](std::string t) {
+      t.erase(0, t.find_first_not_of(" \t"));
+      t.erase(t.find_last_not_of(" \t") + 1);
+      return t;
+    };
+    if (trim(item).empty()) continue;
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) throw ParameterError("--set '" + trim(item) + "': not 'subsection/entry = value'");
+    const std::string path = trim(item.substr(0, eq)), value = trim(item.substr(eq + 1));
+    std::vector<std::string> parts;
+    std::istringstream names(path);
+    for (std::string part; std::getline(names, part, '/');) parts.push_back(trim(part));
+    int entered = 0;
+    try {
+      for (std::size_t k = 0; k + 1 < parts.size(); ++k, ++entered) prm.enter_subsection(parts[k]);
+      prm.set(parts.back(), value);
+    } catch (const dealii::ExceptionBase& e) {
+      throw ParameterError("--set '" + path + " = " + value + "': " + one_line(e));
+    }
+    for (; entered > 0; --entered) prm.leave_subsection();
+  }
+}
+
+}  // namespace
+
+StudyParameters read_parameters(const std::string& path, const std::string& overrides) {
   if (!std::ifstream(path)) throw ParameterError(path + ": cannot open the parameter file");
   ParameterHandler prm;
   StudyParameters p;
@@ -178,6 +210,7 @@ StudyParameters read_parameters(const std::string& path) {
   } catch (const dealii::ExceptionBase& e) {
     throw ParameterError(one_line(e));  // names the file, the line and the entry
   }
+  apply_overrides(prm, overrides);
   const auto bad = [&](const std::string& entry, const std::string& what) {
     throw ParameterError(path + ": parameter '" + entry + "': " + what);
   };

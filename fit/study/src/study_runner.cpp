@@ -149,6 +149,7 @@ void print_plan(const RunRequest& r, std::ostream& out) {
     out << "\n  folder: " << folder.path(s) << "\n";
     if (!is_done) {
       if (!inv.note.empty()) out << "  note: " << inv.note << "\n";
+      if (!inv.before.empty()) out << "  first: " << command_text(inv.before) << "\n";
       out << "  command: " << command_text(inv.argv) << "\n";
     }
   }
@@ -210,14 +211,16 @@ int run_study(const RunRequest& r, std::ostream& out) {
     if (s.kind == StageKind::fit) link_fit_inputs(s, plan, folder);
     out << "running (log " << folder.log_path(s) << ")" << std::endl;
     const auto ts = std::chrono::steady_clock::now();
-    {
-      std::ofstream log(folder.log_path(s), std::ios::app);
-      log << "$ " << command_text(inv.argv) << "\n";
-    }
-    int status;
-    {
+    if (!inv.before.empty()) out << "  " << inv.note << std::endl;
+    int status = 0;
+    for (const auto* argv : {&inv.before, &inv.argv}) {
+      if (argv->empty() || status != 0) continue;
+      {
+        std::ofstream log(folder.log_path(s), std::ios::app);
+        log << "$ " << command_text(*argv) << "\n";
+      }
       const LogWatch watch(stage_label(s), folder.log_path(s), progress);
-      status = run_program(inv.argv, inv.env, folder.log_path(s));
+      status = run_program(*argv, argv == &inv.argv ? inv.env : decltype(inv.env){}, folder.log_path(s));
     }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
     if (status != 0) {

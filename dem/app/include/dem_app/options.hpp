@@ -5,6 +5,7 @@
 // check in get().
 #pragma once
 
+#include "dem_analysis/micro.hpp"
 #include "dem_core/packing.hpp"
 #include "dem_core/preparation.hpp"
 #include "dem_response/ensemble.hpp"
@@ -36,6 +37,17 @@ struct ResponseArgs {
   void declare(CommandLine& cl);
   ResponseSetup get();
 };
+
+// Microstructure statistics: micro, and ensemble --micro-options (the same
+// options in one string, for the micro samples of --save-micro).
+struct MicroArgs {
+  MicroOptions o;
+  void declare(CommandLine& cl);
+  MicroOptions get() const;
+};
+// The MicroArgs options written in one string ("--exclude-base 2 --angle-bins
+// 72", blanks between words); throws UsageError naming the bad option.
+MicroOptions parse_micro_options(const std::string& words);
 
 // The option that sets a setting of the headers (dem_core/settings.hpp keys),
 // for messages: "--budget" for relax_budget_steps; the key itself for a

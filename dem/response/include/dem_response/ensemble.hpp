@@ -8,6 +8,7 @@
 // a rerun whose settings differ is refused (SettingsConflict).
 #pragma once
 
+#include "dem_analysis/micro.hpp"
 #include "dem_response/overload.hpp"
 #include "dem_core/preparation.hpp"
 #include "dem_response/profile_builder.hpp"
@@ -70,7 +71,13 @@ struct EnsembleOptions {
   int realizations = 1;
   int threads = 1;
   std::string out_dir;
-  bool save_snapshots = false;
+  // Files derived from the packings, beside the records; a finished static
+  // realization that lacks one is prepared again (same seed, checked against
+  // its record) to write it, so they can be left out of what is kept.
+  bool save_snapshots = false;  // OUT/snapshots/r000123.snap
+  int snapshot_count = 0;       // with save_snapshots: only realizations r < snapshot_count (0: all)
+  bool save_micro = false;      // OUT/micro/r000123.txt, micro sample (micro_sample.hpp) of each static one
+  MicroOptions micro;           // its options
   std::string command;
   // After each realization this rank finishes: (done, of them resumed, this rank's total).
   std::function<void(int, int, int)> progress;
@@ -78,6 +85,7 @@ struct EnsembleOptions {
 
 struct EnsembleSummary {
   int realizations = 0, at_rest = 0, resumed = 0, responses = 0, discarded = 0;  // resumed: on this rank
+  int prepared_again = 0;  // finished ones prepared again for a missing snapshot or micro sample (this rank)
   std::vector<std::string> profile_files;
 };
 // Profiles written by rank 0 into out_dir; every rank returns the summary.

@@ -21,6 +21,10 @@ struct Tools {
 struct Invocation {
   enum class State { ready, waiting, nothing_to_do } state = State::ready;
   std::vector<std::string> argv;
+  // Run first when not empty: the input ensemble again, to make the micro
+  // samples or snapshots it lacks (a checkout keeps the records, not these).
+  std::vector<std::string> before;
+  int missing_inputs = 0;  // how many of them
   std::vector<std::pair<std::string, std::string>> env;
   std::string note;  // what it waits for, or why there is nothing to do
 };

@@ -73,7 +73,9 @@ struct StudyParameters {
 
 // Reads a .prm file; unset entries keep their documented defaults.  Throws
 // ParameterError ("FILE: line N: parameter 'section/name': ...").
-StudyParameters read_parameters(const std::string& path);
+// overrides: "subsection/entry = value" items separated by ';' (granular-study
+// run --set), applied after the file, checked like its lines.
+StudyParameters read_parameters(const std::string& path, const std::string& overrides = "");
 
 // The documented parameter file of p (the defaults for StudyParameters()).
 void write_parameters(std::ostream& out, const StudyParameters& p);

@@ -46,7 +46,8 @@ struct StudyPlan {
 };
 
 // Every stage of p in run order: critical scans, ensembles, fits, micro, modes.
-// Micro and modes need the ensembles' snapshots, fits their profiles, so
+// Micro and modes read what the ensembles derive from their packings (micro
+// samples, snapshots), fits their profiles, so
 // those ensembles are planned even when the 'ensembles' stage is disabled
 // (their folders are then only read, never run).
 StudyPlan plan_study(const StudyParameters& p);
