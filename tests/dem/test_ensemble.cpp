@@ -193,3 +193,61 @@ TEST(Ensemble, MissingSnapshotsAndMicroSamplesArePreparedAgainFromTheirSeeds) {
   EXPECT_FALSE(file_exists(micro(0)));
   std::filesystem::remove_all(dir);
 }
+
+// The record format: the base grains once, the force changes at 9 decimals.
+// A record read back is the record written (respond_packing() stores its
+// forces so rounded), and records of earlier builds (base_t in every row,
+// %.17g) still read.
+TEST(Record, ForcesAtEightDecimalsBaseOnceAndEarlierRecordsRead) {
+  EXPECT_EQ(stored_force_text(0.1), "0.1");
+  EXPECT_EQ(stored_force_text(-0.008431623366758956), "-0.008431623");
+  EXPECT_EQ(stored_force_text(-1e-10), "0");
+  EXPECT_EQ(stored_force_text(2e-9), "0.000000002");
+  EXPECT_EQ(stored_force_text(12.5), "12.5");
+  EXPECT_EQ(stored_force_text(100), "100");
+  EXPECT_EQ(stored_force(stored_force(-0.123456789)), stored_force(-0.123456789));
+
+  const std::string dir = fresh_dir("record");
+  EnsembleOptions o = small_ensemble(dir, 1, 1);
+  run_ensemble(o);
+  const std::string path = dir + "/realizations/r000000.txt";
+  const RealizationRecord rec = read_record(path);
+  ASSERT_GT(rec.responses.size(), 1u);
+  for (const BaseForceChange& b : rec.responses) {
+    if (!b.ok) continue;
+    EXPECT_EQ(b.base_t, rec.responses.front().base_t);
+    for (double f : b.dfx) EXPECT_EQ(f, stored_force(f));
+  }
+  // Written again, the same bytes.
+  write_record(dir + "/again.txt", rec);
+  EXPECT_EQ(slurp(dir + "/again.txt"), slurp(path));
+
+  // The same record in the earlier format: every row "base_t dF_t dF_n".
+  std::string old = slurp(path), rows;
+  std::istringstream in(old);
+  std::string line;
+  std::vector<std::string> base;
+  std::size_t k = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("base ", 0) == 0) {
+      std::istringstream words(line.substr(5));
+      std::string w;
+      words >> w;
+      while (words >> w) base.push_back(w);
+      continue;
+    }
+    if (line.rfind("response ", 0) == 0) k = 0;
+    else if (line.rfind("# ", 0) != 0 && line != "end") line = base.at(k++) + " " + line;
+    rows += line + "\n";
+  }
+  write_file_atomically(dir + "/old.txt", [&](std::ostream& out) { out << rows; });
+  const RealizationRecord earlier = read_record(dir + "/old.txt");
+  ASSERT_EQ(earlier.responses.size(), rec.responses.size());
+  for (std::size_t i = 0; i < rec.responses.size(); ++i) {
+    EXPECT_EQ(earlier.responses[i].base_t, rec.responses[i].base_t);
+    EXPECT_EQ(earlier.responses[i].dfx, rec.responses[i].dfx);
+    EXPECT_EQ(earlier.responses[i].dfy, rec.responses[i].dfy);
+  }
+  EXPECT_LT(slurp(path).size(), rows.size());
+  std::filesystem::remove_all(dir);
+}

@@ -34,7 +34,25 @@ const std::vector<std::string> record_keys{"kind",          "index",     "realiz
 
 }  // namespace
 
+std::string stored_force_text(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9f", x);
+  std::string t = buf;
+  t.erase(t.find_last_not_of('0') + 1);
+  if (t.back() == '.') t.pop_back();
+  return t == "-0" ? "0" : t;
+}
+
+double stored_force(double x) { return std::strtod(stored_force_text(x).c_str(), nullptr); }
+
 void write_record(const std::string& path, const RealizationRecord& r) {
+  // The base grains are those of the packing, the same for every response.
+  const std::vector<double>* base = nullptr;
+  for (const BaseForceChange& b : r.responses)
+    if (b.ok) {
+      if (base && *base != b.base_t) throw std::logic_error("responses of one record with different base grains");
+      base = &b.base_t;
+    }
   Header h;
   h.set("kind", "dem-realization");
   for (const auto& [key, value] : r.settings.entries()) h.set(key, value);
@@ -44,21 +62,26 @@ void write_record(const std::string& path, const RealizationRecord& r) {
   h.set("status", r.at_rest ? "static" : "flowing");
   h.set("h", r.h);
   h.set("width", r.width);
-  h.set("columns", "response theta_deg load_t load_id ok steps load_ux load_uy n_base reason; then n_base rows"
-                   " base_t dF_t/F0 dF_n/F0");
+  h.set("columns", "base n_base base_t...; then per response: response theta_deg load_t load_id ok steps load_ux"
+                   " load_uy n_base reason, and if ok n_base rows dF_t/F0 dF_n/F0 (9 decimals)");
   h.set("positions", r.positions);
   h.set("missing_positions", r.missing_positions);
   h.set("wall_seconds", r.wall_seconds);
   h.set("command", r.command);
   write_file_atomically(path, [&](std::ostream& out) {
     write_header_lines(out, h);
+    if (base) {
+      out << "base " << base->size();
+      for (double t : *base) out << ' ' << format_double(t);
+      out << "\n";
+    }
     for (const BaseForceChange& b : r.responses) {
       out << "response " << format_double(b.theta_deg) << ' ' << format_double(b.load_t) << ' ' << b.load_id << ' '
           << (b.ok ? 1 : 0) << ' ' << b.steps << ' ' << format_double(b.load_ux) << ' ' << format_double(b.load_uy)
           << ' ' << b.base_t.size() << ' ' << (b.ok ? "ok" : b.reason) << "\n";
       if (!b.ok) continue;
       for (std::size_t k = 0; k < b.base_t.size(); ++k)
-        out << format_double(b.base_t[k]) << ' ' << format_double(b.dfx[k]) << ' ' << format_double(b.dfy[k]) << "\n";
+        out << stored_force_text(b.dfx[k]) << ' ' << stored_force_text(b.dfy[k]) << "\n";
     }
     out << "end\n";
   });
@@ -74,6 +97,8 @@ RealizationRecord read_record(const std::string& path, RecordUse use) {
   const auto fail = [&](const std::string& what) {
     throw std::runtime_error("realization record '" + path + "': " + what);
   };
+  std::vector<double> base;  // the base line; records of earlier builds have base_t in every row instead
+  bool has_base = false;
   while (std::getline(in, line)) {
     if (line.rfind("# ", 0) == 0) {
       const auto colon = line.find(": ");
@@ -84,6 +109,16 @@ RealizationRecord read_record(const std::string& path, RecordUse use) {
     if (line == "end") {
       complete = true;
       break;
+    }
+    if (line.rfind("base ", 0) == 0) {
+      std::istringstream row(line.substr(5));
+      std::size_t n = 0;
+      if (has_base || !r.responses.empty() || !(row >> n)) fail("bad base line");
+      base.resize(n);
+      for (double& t : base)
+        if (!(row >> t)) fail("truncated base line");
+      has_base = true;
+      continue;
     }
     std::istringstream row(line);
     std::string word;
@@ -99,8 +134,14 @@ RealizationRecord read_record(const std::string& path, RecordUse use) {
     if (b.ok) {
       b.reason.clear();
       b.base_t.resize(n), b.dfx.resize(n), b.dfy.resize(n);
+      if (has_base) {
+        if (n != base.size()) fail("a response of " + std::to_string(n) + " base grains, the base line has " +
+                                   std::to_string(base.size()));
+        b.base_t = base;
+      }
       for (std::size_t k = 0; k < n; ++k)
-        if (!(in >> b.base_t[k] >> b.dfx[k] >> b.dfy[k])) fail("truncated base-force rows");
+        if (!(has_base ? bool(in >> b.dfx[k] >> b.dfy[k]) : bool(in >> b.base_t[k] >> b.dfx[k] >> b.dfy[k])))
+          fail("truncated base-force rows");
       std::getline(in, line);
     }
     r.responses.push_back(std::move(b));
@@ -155,7 +196,12 @@ RealizationRecord respond_packing(const Packing& packing, const ResponseSetup& s
     }
   }
   for (const LoadPoint& lp : loads)
-    for (double theta : s.theta_deg) rec.responses.push_back(respond(reference, lp, theta, s.response));
+    for (double theta : s.theta_deg) {
+      BaseForceChange b = respond(reference, lp, theta, s.response);
+      for (double* f : {b.dfx.data(), b.dfy.data()})
+        for (std::size_t k = 0; k < b.base_t.size(); ++k) f[k] = stored_force(f[k]);
+      rec.responses.push_back(std::move(b));
+    }
   return rec;
 }
 

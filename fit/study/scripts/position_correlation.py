@@ -39,6 +39,7 @@ def read_record(path):
         lines = f.read().split("\n")
     i = 0
     complete = False
+    base = None  # the base line (records of earlier builds carry base_t in every row)
     while i < len(lines):
         line = lines[i]
         i += 1
@@ -52,12 +53,16 @@ def read_record(path):
         if not line:
             continue
         w = line.split()
+        if w[0] == "base":
+            base = [float(t) for t in w[2:]]
+            continue
         if w[0] != "response":
             sys.exit(f"{path}: bad response line '{line}'")
         r = {"theta": float(w[1]), "load_t": float(w[2]), "ok": w[4] == "1", "base": []}
         if r["ok"]:
-            for _ in range(int(w[8])):
-                t, dfx, dfy = map(float, lines[i].split())
+            for k in range(int(w[8])):
+                row = [float(x) for x in lines[i].split()]
+                t, dfx, dfy = (base[k], *row) if base is not None else row
                 r["base"].append((t, dfx, dfy))
                 i += 1
         responses.append(r)

@@ -42,7 +42,15 @@ struct RealizationRecord {
   std::string command;
   double wall_seconds = 0;
 };
+// The base grains once (one line), then each response's force changes at 9
+// decimals (5e-10 F0, below the 1e-7 F0 the responses relax to): a 3600-grain
+// record of 30 responses is 0.1 MB instead of 0.3 (%.17g, base_t in every row).
+// Records of earlier builds (base_t in every row, %.17g) read as they are.
 void write_record(const std::string& path, const RealizationRecord& r);
+// dF/F0 as a record stores it: respond_packing() rounds its responses so, so
+// that a record in memory and the same record read back are the same numbers.
+std::string stored_force_text(double dF_over_F0);
+double stored_force(double dF_over_F0);
 // What a record is read for: resuming needs the settings it was made with;
 // an analysis of the responses also takes records written before they carried
 // them (header `config`; the settings are then that line and `seed`).
