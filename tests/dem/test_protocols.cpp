@@ -151,6 +151,29 @@ TEST(FreeDynamics, SteepLayerFlowsAndGentleLayerRests) {
   EXPECT_GE(gentle.free_max_speed * (1 + 1e-12), std::abs(gentle.free_displacement) / gentle.free_time);
 }
 
+// A layer whose vibrations outlast the free time without moving it along the
+// slope: flowing by default (not at rest after T), static with a creep
+// distance above its displacement (FIRE polishes it to the rest criterion),
+// and still flowing with a creep distance below it.  5 deg, a free time too
+// short to come to rest.
+TEST(FreeDynamics, ACreepDistanceCallsAStillLayerStatic) {
+  PrepareOptions o = small(Protocol::RL, 5);
+  o.free.time = 4;
+  const Preparation plain = prepare_layer(o);
+  ASSERT_EQ(plain.status, RelaxStatus::flowing);
+  ASSERT_GE(plain.free_time, o.free.time);
+  const double moved = std::abs(plain.free_displacement);
+  ASSERT_LT(moved, 0.5);
+  o.free.creep_distance = 1;
+  const Preparation creep = prepare_layer(o);
+  EXPECT_EQ(creep.status, RelaxStatus::at_rest);
+  EXPECT_EQ(creep.free_displacement, plain.free_displacement);  // the same free evolution
+  EXPECT_GT(creep.relaxation_steps, 0);
+  EXPECT_EQ(creep.packing.meta.get("free_creep_distance"), "1");
+  o.free.creep_distance = moved / 2;
+  EXPECT_EQ(prepare_layer(o).status, RelaxStatus::flowing);
+}
+
 // The command-line table and the settings writer name the same tunables: each
 // option's key (option with '-' -> '_') is in the header, and setting the option
 // changes exactly that key.

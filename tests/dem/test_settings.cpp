@@ -277,3 +277,20 @@ TEST(Settings, PiecesWithoutTheBaseSettingsAreOnTheDefaultBase) {
   scan.prepare.base = BaseOptions{0, 0.5};
   EXPECT_THROW(require_same_settings(critical_fingerprint(scan), finished, "X"), SettingsConflict);
 }
+
+// Pieces of free-dynamics made before free_creep_distance existed were made
+// without one: a run with the default (0) resumes them, one with a distance does not.
+TEST(Settings, FreeDynamicsPiecesWithoutTheCreepDistanceHadNone) {
+  CriticalOptions scan;
+  ASSERT_EQ(scan.prepare.flow_rule, FlowRule::free_dynamics);
+  const Header finished = without_keys(critical_fingerprint(scan), {"free_creep_distance"});
+  EXPECT_NO_THROW(require_same_settings(critical_fingerprint(scan), finished, "X"));
+  scan.prepare.free.creep_distance = 1;
+  try {
+    require_same_settings(critical_fingerprint(scan), finished, "X");
+    FAIL() << "no conflict";
+  } catch (const SettingsConflict& e) {
+    ASSERT_EQ(e.differences().size(), 1u);
+    EXPECT_EQ(e.differences()[0].key, "free_creep_distance");
+  }
+}

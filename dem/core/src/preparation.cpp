@@ -99,6 +99,10 @@ std::vector<PreparationParameter> preparation_parameters(PrepareOptions& o) {
       {"free-flow-speed",
        "free-dynamics: flowing as soon as the window-averaged mean velocity along t exceeds this, sqrt(g d) (0: off)",
        &o.free.flow_speed, true},
+      {"free-creep-distance",
+       "free-dynamics: not at rest after --free-time but moved less than this along t: static, polished by FIRE, "
+       "<d> (0: off, flowing)",
+       &o.free.creep_distance, true},
       {"base-gap", "base: gap between neighbouring base grains along t, <d> (0: touching)", &o.base.gap, true},
       {"base-size", "base: diameter of the base grains / that of the size law", &o.base.size},
   };
@@ -243,7 +247,7 @@ Preparation prepare_layer(const PrepareOptions& o) {
     out.free_displacement = fe.displacement;
     out.free_max_speed = fe.max_speed;
     out.free_max_speed_time = fe.max_speed_time;
-    polish = fe.at_rest;
+    polish = fe.at_rest || std::abs(fe.displacement) < o.free.creep_distance;
   }
   RelaxResult r;
   if (polish) {

@@ -123,6 +123,7 @@ void visit_fields(F& free, V& v) {
   v.value("rest_energy", free.rest_energy);
   v.value("rest_force", free.rest_force);
   v.value("flow_speed", free.flow_speed);
+  v.value("creep_distance", free.creep_distance);
 }
 
 // Prefixes of the settings groups: those that one protocol or flow rule alone
@@ -200,7 +201,8 @@ inline Header preparation_settings(const PrepareOptions& o) {
 // settings do not use (their "preparation" and "flow_rule"): what can change
 // a preparation's result.  Resumes compare these, so that an option added to
 // one protocol leaves the finished work of the others valid; settings without
-// the base_ group (made before the base had options) get the default base.
+// the base_ group (made before the base had options) get the default base,
+// and those of free-dynamics without free_creep_distance its default.
 inline Header settings_in_use(const Header& settings) {
   struct Group {
     const char* prefix;
@@ -219,11 +221,15 @@ inline Header settings_in_use(const Header& settings) {
       unused = unused || (key.rfind(g.prefix, 0) == 0 && settings.get_or(g.selector, "") != g.user);
     if (!unused) out.set(key, value);
   }
-  // Pieces made before the base had options were made on the default base.
+  // Pieces made before the base had options were made on the default base,
+  // before free_creep_distance existed with none.
   if (settings.has("preparation") && !settings.has(std::string(settings_prefix::base) + "gap")) {
     SettingsWriter w(out);
     w.nested(settings_prefix::base, BaseOptions{});
   }
+  const std::string creep = std::string(settings_prefix::free) + "creep_distance";
+  if (settings.get_or("flow_rule", "") == flow_rule_name(FlowRule::free_dynamics) && !settings.has(creep))
+    out.set(creep, setting_text(0.0));  // what they were made with, whatever today's default
   return out;
 }
 
