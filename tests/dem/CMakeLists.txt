@@ -20,3 +20,9 @@ if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_ensemble.sh $<TARGET_FILE:dem-layer> ${MPIEXEC_EXECUTABLE})
   set_tests_properties(dem.MpiEnsembleMatchesThreads PROPERTIES TIMEOUT 300)
 endif()
+# The creep verdict applied to a scan's status files (dem/scripts/critical_by_creep.py).
+if(GRANULAR_PYTHON)
+  add_test(NAME dem.CriticalByCreepCountsBothVerdicts
+           COMMAND ${GRANULAR_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_critical_by_creep.py
+                   ${PROJECT_SOURCE_DIR}/dem/scripts/critical_by_creep.py)
+endif()
