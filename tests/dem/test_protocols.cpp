@@ -152,13 +152,15 @@ TEST(FreeDynamics, SteepLayerFlowsAndGentleLayerRests) {
 }
 
 // A layer whose vibrations outlast the free time without moving it along the
-// slope: flowing by default (not at rest after T), static with a creep
-// distance above its displacement (FIRE polishes it to the rest criterion),
-// and still flowing with a creep distance below it.  5 deg, a free time too
-// short to come to rest.
+// slope: flowing without a creep distance (not at rest after T), static with
+// one above its displacement, the default 1 <d> (FIRE polishes it to the rest
+// criterion), and flowing with one below it.  5 deg, a free time too short to
+// come to rest.
 TEST(FreeDynamics, ACreepDistanceCallsAStillLayerStatic) {
   PrepareOptions o = small(Protocol::RL, 5);
   o.free.time = 4;
+  EXPECT_EQ(o.free.creep_distance, 1);
+  o.free.creep_distance = 0;
   const Preparation plain = prepare_layer(o);
   ASSERT_EQ(plain.status, RelaxStatus::flowing);
   ASSERT_GE(plain.free_time, o.free.time);

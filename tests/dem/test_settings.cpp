@@ -279,10 +279,12 @@ TEST(Settings, PiecesWithoutTheBaseSettingsAreOnTheDefaultBase) {
 }
 
 // Pieces of free-dynamics made before free_creep_distance existed were made
-// without one: a run with the default (0) resumes them, one with a distance does not.
+// without one: a run with --free-creep-distance 0 resumes them, one with the
+// default (1 <d>) does not.
 TEST(Settings, FreeDynamicsPiecesWithoutTheCreepDistanceHadNone) {
   CriticalOptions scan;
   ASSERT_EQ(scan.prepare.flow_rule, FlowRule::free_dynamics);
+  scan.prepare.free.creep_distance = 0;
   const Header finished = without_keys(critical_fingerprint(scan), {"free_creep_distance"});
   EXPECT_NO_THROW(require_same_settings(critical_fingerprint(scan), finished, "X"));
   scan.prepare.free.creep_distance = 1;

@@ -101,7 +101,7 @@ std::vector<PreparationParameter> preparation_parameters(PrepareOptions& o) {
        &o.free.flow_speed, true},
       {"free-creep-distance",
        "free-dynamics: not at rest after --free-time but moved less than this along t: static, polished by FIRE, "
-       "<d> (0: off, flowing)",
+       "<d> (0: flowing)",
        &o.free.creep_distance, true},
       {"base-gap", "base: gap between neighbouring base grains along t, <d> (0: touching)", &o.base.gap, true},
       {"base-size", "base: diameter of the base grains / that of the size law", &o.base.size},

@@ -85,13 +85,15 @@ struct RainOptions {
 // Every window, the window-averaged kinetic energy per grain and the max
 // residual force at the window's end are tested: both below rest_energy and
 // rest_force -> at rest by itself, then FIRE polishes to the rest criterion.
-// Still not at rest after time -> flowing, unless creep_distance > 0 and the
-// layer moved less than that along t: then it did not flow, only its
-// vibrations outlasted time, and FIRE polishes it as a static one (0: off).
+// Still not at rest after time -> flowing, unless the layer moved less than
+// creep_distance along t: then it did not flow, only its vibrations outlasted
+// time (at mu = 10 most layers below alpha_c: dem/FINDINGS.md), and FIRE
+// polishes it as a static one (0: off, flowing).  The default, 1 <d>, is the
+// displacement that means flow for the FIRE polish and the fire-quench rule.
 // flow_speed > 0 ends it earlier: flowing once the window-averaged mean
 // velocity along t exceeds it (0: off).
 struct FreeDynamicsOptions {
-  double time = 100, window = 2, rest_energy = 1e-7, rest_force = 1e-2, flow_speed = 0, creep_distance = 0;
+  double time = 100, window = 2, rest_energy = 1e-7, rest_force = 1e-2, flow_speed = 0, creep_distance = 1;
 };
 
 struct PrepareOptions {
