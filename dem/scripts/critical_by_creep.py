@@ -11,8 +11,10 @@ makes that verdict in the preparation itself (and then polishes such a layer
 with FIRE, which may still find it flowing if the polish moves it by more than
 --flow-distance); this script applies it to the layers of a finished scan, so
 both verdicts are compared on the same layers.  A scan run with
---free-creep-distance D' gives both as well: its static layers that ran the
-whole free time are the still ones (then D above D' is not judged: give D').  Per angle: layers at rest by
+--free-creep-distance D' gives both as well: its status files name the
+verdict (free_verdict rest, still, flowing; in files written before that key
+the still ones are the static layers that ran the whole free time, which
+also counts a layer that came to rest in the last window).  Give D = D'.  Per angle: layers at rest by
 themselves, still ones (not at rest, moved less than D), flowing ones, and
 alpha_c of both verdicts where the static fraction first falls to 1/2 or below
 (linear interpolation, as dem-layer critical).  Status files written before
@@ -69,9 +71,14 @@ def main():
             sys.exit(f"critical_by_creep.py: {path}: no status")
         if h.get("flow_rule") != "free-dynamics":
             sys.exit(f"critical_by_creep.py: {path}: flow rule '{h.get('flow_rule')}', not free-dynamics")
-        still_static = float(h.get("free_creep_distance", "0")) > 0 and float(h.get("free_time_run", "0")) >= float(
-            h["free_time"]
-        )  # a scan run with --free-creep-distance: static without coming to rest within the free time
+        # A scan run with --free-creep-distance: its static layers that did not come to rest
+        # (free_verdict still; before that key, those that ran the whole free time).
+        if "free_verdict" in h:
+            still_static = h["free_verdict"] == "still"
+        else:
+            still_static = float(h.get("free_creep_distance", "0")) > 0 and float(h.get("free_time_run", "0")) >= float(
+                h["free_time"]
+            )
         if h["status"] == "static":
             kind = "still" if still_static else "rest"
         elif "free_displacement" not in h:

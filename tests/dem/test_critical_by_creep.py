@@ -9,13 +9,15 @@ import sys
 import tempfile
 
 
-def status(folder, alpha, r, state, displacement=None, time_run=50, creep=None):
+def status(folder, alpha, r, state, displacement=None, time_run=50, creep=None, verdict=None):
     lines = ["# kind: dem-critical-status", "# flow_rule: free-dynamics", "# free_time: 100", "# status: " + state,
              "# free_time_run: %g" % time_run]
     if displacement is not None:
         lines.append("# free_displacement: %g" % displacement)
     if creep is not None:
         lines.append("# free_creep_distance: %g" % creep)
+    if verdict is not None:
+        lines.append("# free_verdict: " + verdict)
     with open(os.path.join(folder, "alpha+%09.6f_r%05d.txt" % (alpha, r)), "w") as f:
         f.write("\n".join(lines) + "\n")
 
@@ -28,6 +30,8 @@ def main():
         status(work, 10, 0, "static", 0.01)
         status(work, 10, 1, "static", 0.02)
         status(work, 10, 2, "static", 0.03, time_run=101, creep=1)  # still: static only by the creep verdict
+        status(work, 10, 3, "static", 0.02, time_run=101, creep=1, verdict="rest")  # at rest in the last window
+        status(work, 10, 4, "static", 0.02, time_run=60, creep=1, verdict="still")
         status(work, 11, 0, "flowing", 0.3, time_run=101)  # still
         status(work, 11, 1, "flowing", 5, time_run=101)
         status(work, 11, 2, "flowing", -7, time_run=101)
@@ -36,9 +40,9 @@ def main():
         out = subprocess.run([sys.executable, script, work, "--out", os.path.join(d, "t.csv")], capture_output=True,
                              text=True, check=True).stdout
         rows = [l for l in out.splitlines() if l and not l.startswith("#")]
-        assert rows[1:] == ["10,3,2,1,0,0.6666666667,1", "11,3,0,1,2,0,0.3333333333", "12,3,0,0,3,0,0"], out
-        # Rest verdict: 2/3 at 10, 0 at 11 -> 10 + (2/3 - 1/2) / (2/3) = 10.25; creep: 1, 1/3 -> 10.75.
-        assert "# alpha_c_rest_deg: 10.25\n" in out and "# alpha_c_creep_deg: 10.75\n" in out, out
+        assert rows[1:] == ["10,5,3,2,0,0.6,1", "11,3,0,1,2,0,0.3333333333", "12,3,0,0,3,0,0"], out
+        # Rest verdict: 3/5 at 10, 0 at 11 -> 10 + (0.6 - 0.5) / 0.6 = 10.1666...; creep: 1, 1/3 -> 10.75.
+        assert "# alpha_c_rest_deg: 10.16666667\n" in out and "# alpha_c_creep_deg: 10.75\n" in out, out
         assert open(os.path.join(d, "t.csv")).read() == out
         status(work, 12, 3, "flowing", None, time_run=101)
         bad = subprocess.run([sys.executable, script, work], capture_output=True, text=True)

@@ -147,6 +147,7 @@ TEST(FreeDynamics, SteepLayerFlowsAndGentleLayerRests) {
   o.free.time = 60;
   const Preparation gentle = prepare_layer(o);
   EXPECT_EQ(gentle.status, RelaxStatus::at_rest);
+  EXPECT_EQ(gentle.free_verdict, "rest");
   EXPECT_LT(std::abs(gentle.free_displacement), 0.5);
   EXPECT_GE(gentle.free_max_speed * (1 + 1e-12), std::abs(gentle.free_displacement) / gentle.free_time);
 }
@@ -166,12 +167,14 @@ TEST(FreeDynamics, ACreepDistanceCallsAStillLayerStatic) {
   ASSERT_GE(plain.free_time, o.free.time);
   const double moved = std::abs(plain.free_displacement);
   ASSERT_LT(moved, 0.5);
+  EXPECT_EQ(plain.free_verdict, "flowing");
   o.free.creep_distance = 1;
   const Preparation creep = prepare_layer(o);
   EXPECT_EQ(creep.status, RelaxStatus::at_rest);
   EXPECT_EQ(creep.free_displacement, plain.free_displacement);  // the same free evolution
   EXPECT_GT(creep.relaxation_steps, 0);
   EXPECT_EQ(creep.packing.meta.get("free_creep_distance"), "1");
+  EXPECT_EQ(creep.packing.meta.get("free_verdict"), "still");
   o.free.creep_distance = moved / 2;
   EXPECT_EQ(prepare_layer(o).status, RelaxStatus::flowing);
 }

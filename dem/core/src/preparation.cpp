@@ -248,6 +248,7 @@ Preparation prepare_layer(const PrepareOptions& o) {
     out.free_max_speed = fe.max_speed;
     out.free_max_speed_time = fe.max_speed_time;
     polish = fe.at_rest || std::abs(fe.displacement) < o.free.creep_distance;
+    out.free_verdict = fe.at_rest ? "rest" : polish ? "still" : "flowing";
   }
   RelaxResult r;
   if (polish) {
@@ -306,6 +307,7 @@ Preparation prepare_layer(const PrepareOptions& o) {
     m.set("free_displacement", out.free_displacement);
     m.set("free_max_speed", out.free_max_speed);
     m.set("free_max_speed_time", out.free_max_speed_time);
+    m.set("free_verdict", out.free_verdict);
   }
   m.set("relaxation_steps", out.relaxation_steps);
   m.set("simulated_time", out.simulated_time);

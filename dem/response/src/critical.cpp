@@ -56,7 +56,7 @@ long micro_degrees(double alpha_deg) { return std::lround(alpha_deg * 1e6); }
 // the scan's settings.
 const std::vector<std::string> status_keys{"kind",    "alpha_deg",         "realization",         "status",
                                            "command", "version",           "free_displacement",   "free_time_run",
-                                           "free_max_speed", "free_max_speed_time"};
+                                           "free_max_speed", "free_max_speed_time", "free_verdict"};
 
 struct StatusFile {
   long alpha_micro = 0;
@@ -198,6 +198,7 @@ public:
           h.set("free_displacement", prep.free_displacement);
           h.set("free_max_speed", prep.free_max_speed);
           h.set("free_max_speed_time", prep.free_max_speed_time);
+          h.set("free_verdict", prep.free_verdict);
         }
         h.set("command", o_.command);
         write_file_atomically(work_ + "/" + name_of(job), [&](std::ostream& out) { write_header_lines(out, h); });

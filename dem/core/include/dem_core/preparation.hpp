@@ -150,6 +150,9 @@ struct Preparation {
   // (what an early flowing verdict, --free-flow-speed, would be set against).
   double free_time = 0, free_displacement = 0;
   double free_max_speed = 0, free_max_speed_time = 0;
+  // What the free evolution decided: "rest" (came to rest by itself), "still"
+  // (not at rest, moved less than the creep distance), "flowing".
+  std::string free_verdict;
 };
 
 Preparation prepare_layer(const PrepareOptions& options);
