@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The static fraction of an alpha_c scan under the creep verdict, from its status files.
 
-usage: critical_by_creep.py SCAN.csv.work [--creep-distance 1] [--out TABLE.csv]
+usage: critical_by_creep.py SCAN.csv.work [--creep-distance 1] [--out TABLE.csv] [--plot FIG.png]
 
 dem-layer critical --flow-rule free-dynamics calls a layer flowing when it has
 not come to rest by itself within --free-time.  A layer that has not, but has
@@ -19,7 +19,8 @@ themselves, still ones (not at rest, moved less than D), flowing ones, and
 alpha_c of both verdicts where the static fraction first falls to 1/2 or below
 (linear interpolation, as dem-layer critical).  Status files written before
 free_displacement was recorded cannot be judged: the script says so and stops.
-The table is written to a temporary and renamed.
+The table and the figure (both static fractions versus alpha, with binomial
+error bars) are written to temporaries and renamed.
 """
 import argparse
 import glob
@@ -55,6 +56,7 @@ def main():
     ap.add_argument("work", help="the scan's work folder (SCAN.csv.work, one status file per preparation)")
     ap.add_argument("--creep-distance", type=float, default=1.0, help="D, <d> (default 1)")
     ap.add_argument("--out", help="write the table here (CSV with a # header)")
+    ap.add_argument("--plot", help="draw both static fractions versus alpha here (PNG)")
     a = ap.parse_args()
     if not a.creep_distance > 0:
         sys.exit("critical_by_creep.py: --creep-distance must be > 0")
@@ -111,7 +113,35 @@ def main():
         with open(tmp, "w", encoding="utf-8") as f:
             f.write(text)
         os.replace(tmp, a.out)
+    if a.plot:
+        plot(a.plot, rows, ac_rest, ac_creep, a.creep_distance, os.path.basename(os.path.normpath(a.work)))
     sys.stdout.write(text)
+
+
+def plot(path, rows, ac_rest, ac_creep, distance, title):
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "fem", "io", "scripts"))
+    from granular_tables import plt, save
+
+    fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    alpha = [r[0] for r in rows]
+    for col, label, ac, marker in ((5, "came to rest within T", ac_rest, "o"),
+                                   (6, "or moved < %g <d> (creep verdict)" % distance, ac_creep, "s")):
+        f = [r[col] for r in rows]
+        err = [(x * (1 - x) / r[1]) ** 0.5 for x, r in zip(f, rows)]
+        if ac != ac:
+            text = "alpha_c above the range"
+        elif f[0] <= 0.5:
+            text = "alpha_c at or below %g deg" % alpha[0]
+        else:
+            text = "alpha_c %.2f deg" % ac
+        ax.errorbar(alpha, f, yerr=err, marker=marker, capsize=3, label="%s (%s)" % (label, text))
+    ax.set_xlabel("alpha (deg)")
+    ax.set_ylabel("fraction of static layers")
+    ax.set_ylim(-0.05, 1.05)
+    ax.set_title(title.replace(".csv.work", ""))
+    ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    save(fig, path)
 
 
 if __name__ == "__main__":
