@@ -120,3 +120,21 @@ TEST(StudyFolder, DryRunShowsStatesCommandsAndAnEstimateFromRecords) {
   EXPECT_NE(text.find("0 of " + std::to_string(plan.stages.size()) + " stages done"), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(p.output_folder + "/study.prm")) << "a dry run writes nothing";
 }
+
+TEST(StudyFolder, OnePackingThatWaitedDoesNotScaleTheEstimates) {
+  ScratchDir dir;
+  StudyParameters p = tiny(dir.path());
+  p.realizations = 8;
+  const StudyPlan plan = plan_study(p);
+  const StudyFolder f(p.output_folder);
+  const std::size_t i0 = plan.ensemble_of("GG", 0);
+  // Records of 10, 12 and 1000 s (the last one waited on a loaded machine): the median is 12.
+  for (const auto& [r, wall] : std::vector<std::pair<int, double>>{{0, 10}, {1, 1000}, {2, 12}})
+    write_record(f, plan.stages.at(i0), r, wall, true, 8);
+  const CostModel cost(plan, p, f);
+  EXPECT_NEAR(cost.remaining(i0).seconds, 3 + 5 * 12, 1e-9);  // 5 packings left on one thread
+  EXPECT_NEAR(cost.calibration(), 12 / CostModel::packing_seconds("GG", 200, 8), 1e-12);
+  // An even count takes the mean of the middle two: 10, 12, 14, 1000 -> 13.
+  write_record(f, plan.stages.at(i0), 3, 14, true, 8);
+  EXPECT_NEAR(CostModel(plan, p, f).remaining(i0).seconds, 3 + 4 * 13, 1e-9);
+}

@@ -40,6 +40,14 @@ ScanAngles critical_scan_angles(const StudyParameters& p) {
   return n;
 }
 
+// The median: one packing that waited on a loaded machine (a record of 1473 s
+// among 80 s ones was seen) must not scale every estimate.
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
 }  // namespace
 
 int launcher_ranks(const std::string& launcher) {
@@ -61,16 +69,14 @@ double CostModel::packing_seconds(const std::string& preparation, int grains, in
 CostModel::CostModel(const StudyPlan& plan, const StudyParameters& p, const StudyFolder& folder)
     : plan_(plan), p_(p), folder_(folder) {
   parallel_ = p.threads * launcher_ranks(p.launcher);
-  double measured = 0, modelled = 0;
+  std::vector<double> measured_over_modelled;
   for (const Stage& s : plan.stages) {
     if (s.kind != StageKind::ensemble) continue;
-    for (const auto& r : folder.record_costs(s)) {
-      measured += r.wall_seconds;
-      modelled += packing_seconds(s.preparation, p.grains, r.responses);
-      ++calibration_records_;
-    }
+    for (const auto& r : folder.record_costs(s))
+      measured_over_modelled.push_back(r.wall_seconds / packing_seconds(s.preparation, p.grains, r.responses));
   }
-  if (calibration_records_ > 0 && modelled > 0) calibration_ = measured / modelled;
+  calibration_records_ = int(measured_over_modelled.size());
+  if (calibration_records_ > 0) calibration_ = median(measured_over_modelled);
 }
 
 Estimate CostModel::remaining(std::size_t i) const {
@@ -92,9 +98,9 @@ Estimate CostModel::remaining(std::size_t i) const {
   const auto ensemble_packing = [&](const Stage& ens) {
     const auto own = folder_.record_costs(ens);
     if (!own.empty()) {
-      double sum = 0;
-      for (const auto& r : own) sum += r.wall_seconds;
-      return sum / double(own.size());
+      std::vector<double> wall;
+      for (const auto& r : own) wall.push_back(r.wall_seconds);
+      return median(wall);
     }
     return calibration_ * packing_seconds(ens.preparation, p_.grains, responses_per_packing(p_));
   };

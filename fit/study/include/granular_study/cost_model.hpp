@@ -1,7 +1,7 @@
 // Estimated wall time of the stages still to run.  Ensembles are calibrated
 // from the wall_seconds of finished realization records: an ensemble with
-// records of its own uses their mean; otherwise the model below is scaled by
-// measured / modelled over every record of the study.  The model (CPU
+// records of its own uses their median; otherwise the model below is scaled
+// by the median of measured / modelled over every record of the study.  The model (CPU
 // seconds of one core, bench_study_cost at 3600 grains, alpha 10, default
 // DEM settings; N grains, n = N / 1000):
 //   preparation   GG 5.3 n^1.5 s, RL 5.0 n^1.5 s (+ 0.1 s), more than half of
