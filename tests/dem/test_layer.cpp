@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -215,6 +216,33 @@ TEST(Response, MdProfilesSatisfyTheSumRules) {
     EXPECT_NEAR(integral(pr.sigma_tn, pr.spacing()), std::sin(th), bound);
     EXPECT_NEAR(pr.integral_nn(), std::cos(th), bound);
   }
+}
+
+// A discarded response (here every one: no displacement of the loaded grain
+// is allowed) keeps the base positions and no force change; the record holds
+// it with its reason, and no profile is made of it.  (The rounding of the
+// stored forces once wrote through the empty force vectors of such a
+// response: a null-pointer crash of dem-layer ensemble at 3600 grains.)
+TEST(Response, DiscardedResponsesAreKeptWithTheirReason) {
+  const Packing& p = small_layer(Protocol::GG).packing;
+  ResponseSetup s = setup(ResponseMethod::md, 1.0);
+  s.response.max_load_displacement = 0;
+  const RealizationRecord rec = respond_packing(p, s, 3.0);
+  ASSERT_TRUE(rec.at_rest);
+  ASSERT_FALSE(rec.responses.empty());
+  for (const BaseForceChange& b : rec.responses) {
+    EXPECT_FALSE(b.ok);
+    EXPECT_EQ(b.reason, "loaded grain pushed out of its seat");
+    EXPECT_FALSE(b.base_t.empty());
+    EXPECT_TRUE(b.dfx.empty() && b.dfy.empty());
+  }
+  EXPECT_THROW(ensemble_profiles({rec}, s, Header{}), std::runtime_error);
+  const std::string path = (std::filesystem::temp_directory_path() / "discarded_responses_record.txt").string();
+  write_record(path, rec);
+  const RealizationRecord back = read_record(path);
+  std::filesystem::remove(path);
+  ASSERT_EQ(back.responses.size(), rec.responses.size());
+  for (const BaseForceChange& b : back.responses) EXPECT_FALSE(b.ok);
 }
 
 // The harmonic response is the F0 -> 0 limit of the MD one: at F0 = 0.01 <m> g the two agree to

@@ -198,8 +198,9 @@ RealizationRecord respond_packing(const Packing& packing, const ResponseSetup& s
   for (const LoadPoint& lp : loads)
     for (double theta : s.theta_deg) {
       BaseForceChange b = respond(reference, lp, theta, s.response);
-      for (double* f : {b.dfx.data(), b.dfy.data()})
-        for (std::size_t k = 0; k < b.base_t.size(); ++k) f[k] = stored_force(f[k]);
+      // A discarded response has base_t but no force changes.
+      for (std::vector<double>* f : {&b.dfx, &b.dfy})
+        for (double& x : *f) x = stored_force(x);
       rec.responses.push_back(std::move(b));
     }
   return rec;
