@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 namespace granular::dem {
@@ -59,15 +60,25 @@ MicroSample micro_sample_of(const Packing& p, const std::string& source, const M
   return s;
 }
 
+namespace {
+
+// The options of a sample under their header keys: one list for the writer and the reader.
+template <class Options, class Visit>
+void for_each_option(Options& o, Visit&& visit) {
+  visit("exclude_base_over_d", o.exclude_base);
+  visit("exclude_surface_over_d", o.exclude_surface);
+  visit("profile_bin_over_d", o.profile_bin);
+  visit("rattler_load", o.rattler_load);
+  visit("sliding_tolerance", o.sliding_tolerance);
+  visit("mobilisation_bins", o.mobilisation_bins);
+  visit("angle_bins", o.angle_bins);
+}
+
+}  // namespace
+
 Header micro_options_header(const MicroOptions& o) {
   Header h;
-  h.set("exclude_base_over_d", o.exclude_base);
-  h.set("exclude_surface_over_d", o.exclude_surface);
-  h.set("profile_bin_over_d", o.profile_bin);
-  h.set("rattler_load", o.rattler_load);
-  h.set("sliding_tolerance", o.sliding_tolerance);
-  h.set("mobilisation_bins", o.mobilisation_bins);
-  h.set("angle_bins", o.angle_bins);
+  for_each_option(o, [&](const char* key, const auto& value) { h.set(key, value); });
   return h;
 }
 
@@ -168,14 +179,9 @@ MicroSample read_micro_sample(const std::string& path) {
     s.preparation = h.get("preparation");
     s.seed = h.get("seed");
     s.alpha_deg = h.number("alpha_deg");
-    MicroOptions& o = s.options;
-    o.exclude_base = h.number("exclude_base_over_d");
-    o.exclude_surface = h.number("exclude_surface_over_d");
-    o.profile_bin = h.number("profile_bin_over_d");
-    o.rattler_load = h.number("rattler_load");
-    o.sliding_tolerance = h.number("sliding_tolerance");
-    o.mobilisation_bins = int(h.number("mobilisation_bins"));
-    o.angle_bins = int(h.number("angle_bins"));
+    for_each_option(s.options, [&](const char* key, auto& value) {
+      value = static_cast<std::decay_t<decltype(value)>>(h.number(key));
+    });
   } catch (const std::runtime_error& e) {
     fail(e.what());
   }

@@ -90,9 +90,7 @@ Estimate CostModel::remaining(std::size_t i) const {
   // Packings prepared again for the micro samples or snapshots a micro or modes stage lacks.
   const auto again = [&](const Stage& m) {
     const Stage& ens = plan_.stages[m.inputs.at(0)];
-    const auto files = m.kind == StageKind::micro ? folder_.micro_samples(ens) : folder_.snapshots(ens, p_.modes_snapshots);
-    int missing = 0;
-    for (const auto& f : files) missing += !file_exists(f);
+    const int missing = StudyFolder::missing_inputs(folder_.analysis_inputs(m, ens, p_.modes_snapshots));
     return missing * calibration_ * preparation_seconds(ens.preparation, p_.grains) / parallel_;
   };
   const auto ensemble_packing = [&](const Stage& ens) {

@@ -118,9 +118,8 @@ Invocation invocation_of(std::size_t i, const StudyPlan& plan, const StudyParame
       if (!pending.empty()) {
         inv.argv.push_back(waiting("<static packings of " + e.folder + ">"));
       } else {
-        const std::vector<std::string> files =
-            s.kind == StageKind::micro ? folder.micro_samples(e) : folder.snapshots(e, p.modes_snapshots);
-        for (const auto& f : files) inv.missing_inputs += !file_exists(f);
+        const std::vector<std::string> files = folder.analysis_inputs(s, e, p.modes_snapshots);
+        inv.missing_inputs = StudyFolder::missing_inputs(files);
         if (inv.missing_inputs > 0) {
           inv.before = ensemble_argv(e, p, tools, folder.path(e));
           inv.note = "first prepares " + std::to_string(inv.missing_inputs) + " packing(s) of " + e.folder +

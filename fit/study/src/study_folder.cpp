@@ -95,17 +95,17 @@ std::vector<int> StudyFolder::static_realizations(const Stage& e) const {
   return v;
 }
 
-std::vector<std::string> StudyFolder::micro_samples(const Stage& e) const {
+std::vector<std::string> StudyFolder::analysis_inputs(const Stage& analysis, const Stage& e, int snapshot_count) const {
+  const bool micro = analysis.kind == StageKind::micro;
   std::vector<std::string> v;
-  for (int r : static_realizations(e)) v.push_back(path(e) + "/micro/" + record_name(r, "txt"));
+  for (int r : static_realizations(e))
+    if (micro || r < snapshot_count)
+      v.push_back(path(e) + (micro ? "/micro/" + record_name(r, "txt") : "/snapshots/" + record_name(r, "snap")));
   return v;
 }
 
-std::vector<std::string> StudyFolder::snapshots(const Stage& e, int count) const {
-  std::vector<std::string> v;
-  for (int r : static_realizations(e))
-    if (r < count) v.push_back(path(e) + "/snapshots/" + record_name(r, "snap"));
-  return v;
+int StudyFolder::missing_inputs(const std::vector<std::string>& files) {
+  return int(std::count_if(files.begin(), files.end(), [](const std::string& f) { return !file_exists(f); }));
 }
 
 bool StudyFolder::has_profiles(const Stage& e) const { return !files_in(path(e), "profile_theta", ".csv").empty(); }

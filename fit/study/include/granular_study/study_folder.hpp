@@ -26,13 +26,14 @@ public:
   // which of them are static, in realization order.
   int finished_records(const Stage& ensemble) const;
   std::vector<int> static_realizations(const Stage& ensemble) const;
-  // What dem-layer ensemble derives from the static ones (--save-micro,
-  // --save-snapshots), whether written yet or not: the micro samples of all,
-  // the snapshots of realizations r < count.  Either can be made again from
-  // the records (the ensemble prepares the packing again), so neither needs
-  // keeping once analysed.
-  std::vector<std::string> micro_samples(const Stage& ensemble) const;
-  std::vector<std::string> snapshots(const Stage& ensemble, int count) const;
+  // The files a micro or modes stage reads, which dem-layer ensemble derives
+  // from the static realizations (--save-micro, --save-snapshots), whether
+  // written yet or not: the micro samples of all, the snapshots of
+  // realizations r < snapshot_count.  Either can be made again from the
+  // records (the ensemble prepares the packing again), so neither needs
+  // keeping once analysed; missing_inputs() counts those to make again.
+  std::vector<std::string> analysis_inputs(const Stage& analysis, const Stage& ensemble, int snapshot_count) const;
+  static int missing_inputs(const std::vector<std::string>& files);
   bool has_profiles(const Stage& ensemble) const;
   // The wall_seconds of every finished record (cost calibration) and the
   // number of responses in each.
