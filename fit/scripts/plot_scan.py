@@ -2,10 +2,11 @@
 """Orthotropic parameters versus alpha (like Figs. 3 and 4c of Atman et al.),
 with one-sigma error bars, from the table that `orthofit --scan` writes.
 
-usage: plot_scan.py OUT.png SCAN.csv [SCAN2.csv ...]
+usage: plot_scan.py OUT.png [--label TEXT] SCAN.csv [[--label TEXT] SCAN2.csv ...]
 
-Each table (e.g. one per preparation) is one series.  The PNG is written to a
-temporary and renamed, never left partial.
+Each preparation of each table is one series, named after the preparation,
+or "TEXT, preparation" when --label TEXT precedes the table (to tell studies
+apart).  The PNG is written to a temporary and renamed, never left partial.
 """
 import os
 import sys
@@ -30,8 +31,16 @@ def main(argv):
         print(__doc__)
         return 0 if len(argv) > 1 else 2
     out = argv[1]
+    tables, label = [], ""
+    args = iter(argv[2:])
+    for a in args:
+        if a == "--label":
+            label = next(args, "")
+        else:
+            tables.append((a, label))
+            label = ""
     fig, axes = plt.subplots(2, 2, figsize=(9, 6.5), constrained_layout=True, sharex=True)
-    for path in argv[2:]:
+    for path, study in tables:
         rows = read_table(path)
         by_prep = {}
         for r in rows:
@@ -40,7 +49,8 @@ def main(argv):
             alpha = [number(r["alpha_deg"]) for r in series]
             for ax, (key, label) in zip(axes.flat, PANELS):
                 ax.errorbar(alpha, [number(r[key]) for r in series], yerr=[number(r[key + "_err"]) for r in series],
-                            fmt="o-", ms=4, capsize=2, label=prep or os.path.basename(path))
+                            fmt="o-", ms=4, capsize=2,
+                            label=", ".join(x for x in (study, prep) if x) or os.path.basename(path))
                 ax.set_ylabel(label)
     for ax in axes[1]:
         ax.set_xlabel(r"$\alpha$ (deg)")

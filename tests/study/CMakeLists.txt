@@ -2,7 +2,7 @@
 if(NOT TARGET granular-study)
   return()
 endif()
-add_executable(test_study test_parameters.cpp test_plan.cpp test_folder.cpp test_smoke.cpp)
+add_executable(test_study test_parameters.cpp test_plan.cpp test_folder.cpp test_report.cpp test_smoke.cpp)
 target_link_libraries(test_study PRIVATE granular_study GTest::gtest_main)
 target_compile_definitions(test_study PRIVATE GRANULAR_STUDY_EXE="$<TARGET_FILE:granular-study>"
                                               GRANULAR_STUDY_PRESETS="${PROJECT_SOURCE_DIR}/fit/study/presets")

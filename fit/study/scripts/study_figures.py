@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """Figures of a granular-study report, from the stage outputs listed in SOURCES.csv
-(written by `granular-study report`; rows kind,preparation,alpha_deg,model,path).
+(written by `granular-study report`; rows kind,preparation,alpha_deg,model,path,label).
 
 usage: study_figures.py SOURCES.csv FIGDIR
 
 Writes into FIGDIR, for what the sources hold: critical.png (static fraction
 versus alpha), fig1_profiles.png (profiles and fit at two theta, Fig. 1),
-fig3_moduli.png (G/E1, E2/E1, nu21, tau versus alpha, Fig. 3), fig4_micro.png
+fig3_moduli.png (G/E1, E2/E1, nu21, tau versus alpha, Fig. 3), compare_moduli.png
+(the same for this study and those of 'report/compare with'), fig4_micro.png
 and fig4_fabric_<preparation>.png (Fig. 4), fig5_modes.png and fig5_n70.png (Fig. 5).  The
 project's own figure scripts draw them (fem/io/scripts/plot_profiles.py,
 fit/scripts/plot_scan.py, dem/analysis/scripts/plot_micro.py and
@@ -100,6 +101,15 @@ def figure3(sources, figdir):
         plot_scan.main(["plot_scan.py", os.path.join(figdir, "fig3_moduli.png")] + tables)
 
 
+def compare(sources, figdir):
+    rows = [s for s in sources if s["kind"] == "compare"]
+    if rows:
+        args = []
+        for s in rows:
+            args += ["--label", s.get("label", ""), s["path"]]
+        plot_scan.main(["plot_scan.py", os.path.join(figdir, "compare_moduli.png")] + args)
+
+
 def figure4(sources, figdir):
     micro = [s for s in sources if s["kind"] == "micro"]
     if not micro:
@@ -190,6 +200,7 @@ def main(argv):
     critical(sources, figdir)
     figure1(sources, header, figdir)
     figure3(sources, figdir)
+    compare(sources, figdir)
     figure4(sources, figdir)
     figure5(sources, figdir)
     return 0

@@ -142,6 +142,9 @@ void declare(ParameterHandler& prm, const StudyParameters& p) {
                     "Fig. 1 shows the profiles and the fit at the fitted alpha nearest to this one, deg.");
   prm.declare_entry("figure 1 theta", join(p.figure1_theta), Patterns::List(Patterns::Double(), 1),
                     "Fig. 1 shows the ensemble theta nearest to these, deg.");
+  prm.declare_entry("compare with", join(p.compare_with), Patterns::List(Patterns::Anything(), 0),
+                    "Output folders of other studies (another mu, contact law, size; relative to the working "
+                    "directory) whose fitted moduli the report shows beside this study's, in 'Beyond the paper'.");
   prm.leave_subsection();
 }
 
@@ -296,6 +299,7 @@ StudyParameters read_parameters(const std::string& path, const std::string& over
   prm.enter_subsection("report");
   p.figure1_alpha = prm.get_double("figure 1 alpha");
   p.figure1_theta = number_list("report/figure 1 theta", prm.get("figure 1 theta"));
+  p.compare_with = split_list(prm.get("compare with"));
   prm.leave_subsection();
   return p;
 }

@@ -77,6 +77,7 @@ struct Results {
   std::map<std::pair<std::string, double>, Table> micro;         // (preparation, alpha)
   std::map<std::pair<std::string, double>, Table> modes;         // (preparation, alpha)
   std::map<std::pair<std::string, double>, std::string> modes_dir;
+  std::map<std::pair<std::string, std::string>, std::string> fit_dir;  // (preparation, model)
 };
 
 Results collect(const StudyPlan& plan, const StudyFolder& f) {
@@ -86,7 +87,10 @@ Results collect(const StudyPlan& plan, const StudyFolder& f) {
     const std::string dir = f.path(s);
     switch (s.kind) {
       case StageKind::critical: r.critical[s.preparation] = read_table(dir + "/scan.csv"); break;
-      case StageKind::fit: r.fits[{s.preparation, s.model}] = read_table(dir + "/scan.csv"); break;
+      case StageKind::fit:
+        r.fits[{s.preparation, s.model}] = read_table(dir + "/scan.csv");
+        r.fit_dir[{s.preparation, s.model}] = dir;
+        break;
       case StageKind::micro: r.micro[{s.preparation, s.alpha_deg}] = read_table(dir + "/micro_summary.csv"); break;
       case StageKind::modes:
         r.modes[{s.preparation, s.alpha_deg}] = read_table(dir + "/modes_summary.csv");
@@ -96,6 +100,17 @@ Results collect(const StudyPlan& plan, const StudyFolder& f) {
     }
   }
   return r;
+}
+
+// alpha_c of a critical scan's table, NaN when it has none.
+double alpha_c_of(const Table& scan) {
+  const auto it = scan.header.find("alpha_c_deg");
+  if (it == scan.header.end()) return nan_value;
+  try {
+    return std::stod(it->second);
+  } catch (const std::exception&) {
+    return nan_value;
+  }
 }
 
 MeanError modes_column(const Table& t, const std::string& column) {
@@ -128,6 +143,44 @@ MeanError drop_ratio(const Table& t, const std::string& column) {
   m.error = m.mean * std::hypot(ea / a, eb / b);
   m.n = 2;
   return m;
+}
+
+// A study named in 'report/compare with', read from its folder: what sets it
+// apart (its label) and its done stages.
+struct OtherStudy {
+  std::string folder, label;
+  std::string unreadable;  // why nothing of it is shown; empty when read
+  StudyParameters parameters;
+  Results results;
+};
+
+std::string study_label(const StudyParameters& q) {
+  std::string s = std::to_string(q.grains) + " grains, mu " + format_double(q.mu);
+  if (!q.dem_options.empty()) s += ", " + q.dem_options;
+  if (!q.ensemble_options.empty()) s += ", " + q.ensemble_options;
+  return s;
+}
+
+// A study still to be run, or moved, leaves a line in the report instead of failing it.
+OtherStudy read_other_study(const std::string& folder) {
+  OtherStudy o;
+  o.folder = folder;
+  try {
+    o.parameters = read_parameters(folder + "/study.prm");
+    o.parameters.output_folder = folder;
+    o.label = study_label(o.parameters);
+    o.results = collect(plan_study(o.parameters), StudyFolder(folder));
+  } catch (const std::exception& e) {
+    o.unreadable = e.what();
+  }
+  return o;
+}
+
+// The sources.csv column 'label' cannot hold the table's separator.
+std::string csv_safe(std::string text) {
+  for (char& c : text)
+    if (c == ',') c = ';';
+  return text;
 }
 
 }  // namespace
@@ -181,13 +234,7 @@ std::vector<Comparison> compare_with_paper(const StudyParameters& p, const Study
   for (const auto& [prep, paper] : std::map<std::string, double>{{"GG", 20.75}, {"RL", 20.0}}) {
     Comparison c{"alpha_c (" + prep + "), static fraction 1/2", fixed(paper, 2) + " deg (transition width 0.5 deg)"};
     const auto it = r.critical.find(prep);
-    double ac = nan_value;
-    if (it != r.critical.end() && it->second.header.count("alpha_c_deg")) {
-      try {
-        ac = std::stod(it->second.header.at("alpha_c_deg"));
-      } catch (const std::exception&) {
-      }
-    }
+    const double ac = it == r.critical.end() ? nan_value : alpha_c_of(it->second);
     c.measured = std::isfinite(ac) ? fixed(ac, 2) + " deg" : "n/a";
     c.verdict = verdict(std::isfinite(ac), std::abs(ac - paper) <= 0.5);
     out.push_back(c);
@@ -332,6 +379,9 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
   const Results r = collect(plan, f);
   const std::string root = f.root();
   const std::string model = p.fit_models.empty() ? "" : p.fit_models.front();
+  const std::string own_label = "this study: " + study_label(p);
+  std::vector<OtherStudy> others;
+  for (const std::string& folder : p.compare_with) others.push_back(read_other_study(folder));
   make_directories(root + "/figures");
 
   // The figure script's inputs: one row per done stage output.
@@ -339,23 +389,29 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
     o << "# kind: granular-study-figure-sources\n# figure1_alpha: " << format_double(p.figure1_alpha)
       << "\n# figure1_theta: ";
     for (std::size_t k = 0; k < p.figure1_theta.size(); ++k) o << (k ? " " : "") << format_double(p.figure1_theta[k]);
-    o << "\n# command: " << command << "\nkind,preparation,alpha_deg,model,path\n";
+    o << "\n# command: " << command << "\nkind,preparation,alpha_deg,model,path,label\n";
     for (const Stage& s : plan.stages) {
       if (!f.done(s) || file_exists(f.path(s) + "/" + StudyFolder::no_input_file)) continue;
       const std::string dir = f.path(s);
-      if (s.kind == StageKind::critical) o << "critical," << s.preparation << ",,," << dir << "/scan.csv\n";
+      if (s.kind == StageKind::critical) o << "critical," << s.preparation << ",,," << dir << "/scan.csv,\n";
       if (s.kind == StageKind::fit && s.model == model) {
-        o << "scan," << s.preparation << ",," << s.model << "," << dir << "/scan.csv\n";
+        o << "scan," << s.preparation << ",," << s.model << "," << dir << "/scan.csv,\n";
+        if (!others.empty())
+          o << "compare," << s.preparation << ",," << s.model << "," << dir << "/scan.csv," << csv_safe(own_label) << "\n";
         for (std::size_t e : s.inputs)
           if (f.has_profiles(plan.stages[e]))
             o << "fitted," << s.preparation << "," << format_double(plan.stages[e].alpha_deg) << "," << s.model << ","
-              << dir << "/fitted/" << plan.stages[e].folder.substr(plan.stages[e].folder.find('/') + 1) << "\n";
+              << dir << "/fitted/" << plan.stages[e].folder.substr(plan.stages[e].folder.find('/') + 1) << ",\n";
       }
       if (s.kind == StageKind::ensemble && f.has_profiles(s))
-        o << "ensemble," << s.preparation << "," << format_double(s.alpha_deg) << ",," << dir << "\n";
-      if (s.kind == StageKind::micro) o << "micro," << s.preparation << "," << format_double(s.alpha_deg) << ",," << dir << "\n";
-      if (s.kind == StageKind::modes) o << "modes," << s.preparation << "," << format_double(s.alpha_deg) << ",," << dir << "\n";
+        o << "ensemble," << s.preparation << "," << format_double(s.alpha_deg) << ",," << dir << ",\n";
+      if (s.kind == StageKind::micro) o << "micro," << s.preparation << "," << format_double(s.alpha_deg) << ",," << dir << ",\n";
+      if (s.kind == StageKind::modes) o << "modes," << s.preparation << "," << format_double(s.alpha_deg) << ",," << dir << ",\n";
     }
+    for (const OtherStudy& other : others)
+      for (const auto& [key, dir] : other.results.fit_dir)
+        if (key.second == other.parameters.fit_models.front())
+          o << "compare," << key.first << ",," << key.second << "," << dir << "/scan.csv," << csv_safe(other.label) << "\n";
   });
   run_plot_script("fit/study/scripts/study_figures.py", {root + "/figures/sources.csv", root + "/figures"});
 
@@ -443,6 +499,44 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
           << " | " << with_error(w.mean, w.error) << " | " << with_error(lo.mean, lo.error) << " |\n";
       }
       o << "\n";
+    }
+    if (!others.empty()) {
+      o << "## Beyond the paper: other frictions, contact laws and sizes\n\n"
+        << "The fitted moduli of the studies named in `report/compare with` (each with its own first fit model), "
+           "beside this study's. The drop is the value at the smallest alpha over the value at the largest, "
+           "with its propagated standard error.\n\n"
+        << "| study | preparation | alpha_c (deg) | alpha (deg) | G/E1 at the smallest alpha | G/E1 drop | "
+           "E2/E1 at the smallest alpha | E2/E1 drop | tau at the smallest alpha (deg) |\n"
+        << "|---|---|---|---|---|---|---|---|---|\n";
+      const auto rows = [&](const std::string& label, const std::string& fit_model, const Results& res) {
+        for (const auto& [key, t] : res.fits) {
+          if (key.second != fit_model || t.rows.empty()) continue;
+          const auto idx = by_alpha(t);
+          const std::size_t a = idx.front();
+          const auto crit = res.critical.find(key.first);
+          const MeanError g = drop_ratio(t, "G_over_E1"), e2 = drop_ratio(t, "E2_over_E1");
+          o << "| " << label << " | " << key.first << " | "
+            << fixed(crit == res.critical.end() ? nan_value : alpha_c_of(crit->second), 2) << " | "
+            << format_double(t.number(a, "alpha_deg")) << " to " << format_double(t.number(idx.back(), "alpha_deg"))
+            << " | " << with_error(t.number(a, "G_over_E1"), t.number(a, "G_over_E1_err")) << " | "
+            << with_error(g.mean, g.error) << " | " << with_error(t.number(a, "E2_over_E1"), t.number(a, "E2_over_E1_err"))
+            << " | " << with_error(e2.mean, e2.error) << " | "
+            << with_error(t.number(a, "tau_deg"), t.number(a, "tau_deg_err")) << " |\n";
+        }
+      };
+      rows(own_label, model, r);
+      for (const OtherStudy& other : others)
+        if (other.unreadable.empty()) rows(other.label, other.parameters.fit_models.front(), other.results);
+      o << "\n";
+      for (const OtherStudy& other : others) {
+        if (!other.unreadable.empty())
+          o << "- `" << other.folder << "`: not shown (" << other.unreadable << ").\n";
+        else if (other.results.fits.empty())
+          o << "- `" << other.folder << "` (" << other.label << "): no fit done yet.\n";
+      }
+      o << "\n";
+      figure("compare_moduli.png", "G/E1, E2/E1, nu21 and tau versus alpha for this study and the ones it is "
+                                   "compared with (one-sigma errors).");
     }
     o << "## Against the paper (Atman et al., EPL)\n\n| statement | paper | here | verdict |\n|---|---|---|---|\n";
     for (const auto& c : compare_with_paper(p, plan, f))

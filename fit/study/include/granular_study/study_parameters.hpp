@@ -67,6 +67,7 @@ struct StudyParameters {
   // subsection report
   double figure1_alpha = 10;
   std::vector<double> figure1_theta{-60, 60};
+  std::vector<std::string> compare_with;  // output folders of other studies, beside this one in the report
 
   const std::vector<double>& alphas_of(const std::string& preparation) const;
 };

@@ -1,0 +1,93 @@
+// The report's comparison with other studies ('report/compare with'): their
+// fits appear beside this study's, labelled by what sets them apart, with the
+// drop of the moduli and its propagated error; a study not run yet leaves a
+// line instead of failing the report.
+#include "granular_study/study_report.hpp"
+#include "study_test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+using namespace granular::study;
+using study_test::read_file;
+using study_test::ScratchDir;
+using study_test::write_file;
+namespace fs = std::filesystem;
+
+namespace {
+
+StudyParameters tiny(const std::string& out, double mu, const std::string& dem_options) {
+  StudyParameters p;
+  p.output_folder = out;
+  p.preparations = {"GG"};
+  p.grains = 150;
+  p.mu = mu;
+  p.dem_options = dem_options;
+  p.alpha = {{"GG", {0, 10}}};
+  p.fit_models = {"spectral"};
+  p.compare_with = {};
+  return p;
+}
+
+// A study folder whose only done stage is its GG fit: G/E1 and E2/E1 go from
+// `first` at alpha 0 to `first / drop` at alpha 10, each with a 2.5 % error.
+void fitted_study(const StudyParameters& p, double first, double drop) {
+  const StudyPlan plan = plan_study(p);
+  const StudyFolder f(p.output_folder);
+  fs::create_directories(p.output_folder);
+  std::ostringstream prm;
+  write_parameters(prm, p);
+  write_file(p.output_folder + "/study.prm", prm.str());
+  for (const Stage& s : plan.stages) {
+    if (s.kind != StageKind::fit) continue;
+    fs::create_directories(f.path(s));
+    std::ostringstream t;
+    t << "# kind: orthofit-scan\n"
+         "alpha_deg,preparation,G_over_E1,G_over_E1_err,E2_over_E1,E2_over_E1_err,nu21,nu21_err,tau_deg,tau_deg_err,"
+         "chi2_per_dof,n_points\n";
+    for (const double alpha : {0.0, 10.0}) {
+      const double v = alpha == 0 ? first : first / drop;
+      t << alpha << ",GG," << v << "," << 0.025 * v << "," << v << "," << 0.025 * v << ",0.3,0.01,90,1,1.2,100\n";
+    }
+    write_file(f.path(s) + "/scan.csv", t.str());
+    f.mark_done(s);
+  }
+}
+
+}  // namespace
+
+TEST(StudyReport, ComparedStudiesAppearBesideThisOne) {
+  ScratchDir dir;
+  StudyParameters own = tiny(dir.file("mu0.5"), 0.5, "");
+  const StudyParameters rolling = tiny(dir.file("rolling"), 0.1, "--contact-law linear-rolling");
+  own.compare_with = {rolling.output_folder, dir.file("not_run_yet")};
+  fitted_study(own, 0.4, 2);
+  fitted_study(rolling, 0.5, 1.25);
+
+  const std::string path = write_report(own, plan_study(own), StudyFolder(own.output_folder), "test");
+  const std::string report = read_file(path);
+  EXPECT_NE(report.find("## Beyond the paper"), std::string::npos) << report;
+  // Drops 2 and 1.25, errors 2 x sqrt(2) x 0.025 = 0.071 and 1.25 x sqrt(2) x 0.025 = 0.044.
+  EXPECT_NE(report.find("| this study: 150 grains, mu 0.5 | GG | n/a | 0 to 10 | 0.400 ± 0.010 | 2.000 ± 0.071 |"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("| 150 grains, mu 0.1, --contact-law linear-rolling | GG | n/a | 0 to 10 | 0.500 ± 0.013 | "
+                        "1.250 ± 0.044 |"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("`" + dir.file("not_run_yet") + "`: not shown ("), std::string::npos) << report;
+  // The figure script gets both studies' tables, labelled (commas of a label become ';').
+  const std::string sources = read_file(own.output_folder + "/figures/sources.csv");
+  EXPECT_NE(sources.find(",this study: 150 grains; mu 0.5\n"), std::string::npos) << sources;
+  EXPECT_NE(sources.find(rolling.output_folder + "/fits/"), std::string::npos) << sources;
+  EXPECT_NE(sources.find(",150 grains; mu 0.1; --contact-law linear-rolling\n"), std::string::npos) << sources;
+  EXPECT_TRUE(fs::exists(own.output_folder + "/figures/compare_moduli.png"));
+
+  // The parameter reads back from the file the run writes.
+  std::ostringstream prm;
+  write_parameters(prm, own);
+  write_file(dir.file("own.prm"), prm.str());
+  EXPECT_EQ(read_parameters(dir.file("own.prm")).compare_with, own.compare_with);
+}
