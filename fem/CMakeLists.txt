@@ -13,14 +13,15 @@ add_library(granular_io
   io/src/header_lines.cpp
   io/src/table.cpp)
 target_include_directories(granular_io PUBLIC io/include)
-# The version every output header names: git describe of the source tree, at configure time.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" OUTPUT_VARIABLE GRANULAR_SOURCE_VERSION
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE granular_git_result)
-if(NOT granular_git_result EQUAL 0 OR GRANULAR_SOURCE_VERSION STREQUAL "")
-  set(GRANULAR_SOURCE_VERSION unknown)
-endif()
-configure_file(io/src/granular_io_version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/granular_io_version.hpp" @ONLY)
+# The version every output header names: git describe of the source tree at build time.
+set(granular_version_header "${CMAKE_CURRENT_BINARY_DIR}/generated/granular_io_version.hpp")
+add_custom_target(granular_io_version
+  COMMAND "${CMAKE_COMMAND}" -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/io/src/granular_io_version.hpp.in
+          -DOUTPUT=${granular_version_header} -P ${CMAKE_CURRENT_SOURCE_DIR}/io/src/write_version.cmake
+  BYPRODUCTS "${granular_version_header}"
+  COMMENT "source version (git describe)")
+add_dependencies(granular_io granular_io_version)
 target_include_directories(granular_io PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(granular_io PUBLIC Threads::Threads)
 target_compile_definitions(granular_io PRIVATE
