@@ -66,7 +66,8 @@ def fabric(directory, summary):
 
 
 def versus_alpha(directory, summary):
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    # One panel per quantity: on a shared axis phi (0.82) and the mobilisation (0.25) flatten each other.
+    fig, (ax, ax_m, ax_phi) = plt.subplots(1, 3, figsize=(13, 4), constrained_layout=True)
     for prep in sorted({r["preparation"] for r in summary}):
         sel = sorted([r for r in summary if r["preparation"] == prep], key=lambda r: num(r["alpha_deg"]))
         alpha = [num(r["alpha_deg"]) for r in sel]
@@ -76,18 +77,20 @@ def versus_alpha(directory, summary):
 
         z, ze = col("Z")
         zs, zse = col("Z_star")
-        ax.errorbar(alpha, z, ze, marker="o", label=f"Z ({prep})")
-        ax.errorbar(alpha, zs, zse, marker="s", label=f"Z* ({prep})")
+        ax.errorbar(alpha, z, ze, marker="o", capsize=2, label=f"Z ({prep})")
+        ax.errorbar(alpha, zs, zse, marker="s", capsize=2, label=f"Z* ({prep})")
         m, me = col("mobilisation")
-        ax2.errorbar(alpha, m, me, marker="^", label=f"<|ft|/(mu fn)> ({prep})")
+        ax_m.errorbar(alpha, m, me, marker="^", capsize=2, label=prep)
         p, pe = col("phi")
-        ax2.errorbar(alpha, p, pe, marker="d", label=f"phi ({prep})")
+        ax_phi.errorbar(alpha, p, pe, marker="d", capsize=2, label=prep)
     ax.axhline(3, color="0.6", ls=":", label="Z_iso = 3")
-    ax.set_xlabel("alpha (deg)")
     ax.set_ylabel("coordination (bulk)")
-    ax.legend(fontsize=8)
-    ax2.set_xlabel("alpha (deg)")
-    ax2.legend(fontsize=8)
+    ax_m.set_ylabel("friction mobilisation <|ft| / (mu fn)> (bulk)")
+    ax_phi.set_ylabel("volume fraction phi (bulk)")
+    for a in (ax, ax_m, ax_phi):
+        a.set_xlabel("alpha (deg)")
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
     save(fig, os.path.join(directory, "micro_alpha.png"))
 
 
