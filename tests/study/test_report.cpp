@@ -32,8 +32,9 @@ StudyParameters tiny(const std::string& out, double mu, const std::string& dem_o
 }
 
 // A study folder whose only done stage is its GG fit: G/E1 and E2/E1 go from
-// `first` at alpha 0 to `first / drop` at alpha 10, each with a 2.5 % error.
-void fitted_study(const StudyParameters& p, double first, double drop) {
+// `first` at alpha 0 to `first / drop` at alpha 10, each with a 2.5 % error;
+// tau is `tau` (+- 1 deg) at every alpha.
+void fitted_study(const StudyParameters& p, double first, double drop, double tau = 90) {
   const StudyPlan plan = plan_study(p);
   const StudyFolder f(p.output_folder);
   fs::create_directories(p.output_folder);
@@ -49,7 +50,8 @@ void fitted_study(const StudyParameters& p, double first, double drop) {
          "chi2_per_dof,n_points\n";
     for (const double alpha : {0.0, 10.0}) {
       const double v = alpha == 0 ? first : first / drop;
-      t << alpha << ",GG," << v << "," << 0.025 * v << "," << v << "," << 0.025 * v << ",0.3,0.01,90,1,1.2,100\n";
+      t << alpha << ",GG," << v << "," << 0.025 * v << "," << v << "," << 0.025 * v << ",0.3,0.01," << tau
+        << ",1,1.2,100\n";
     }
     write_file(f.path(s) + "/scan.csv", t.str());
     f.mark_done(s);
@@ -90,4 +92,21 @@ TEST(StudyReport, ComparedStudiesAppearBesideThisOne) {
   write_parameters(prm, own);
   write_file(dir.file("own.prm"), prm.str());
   EXPECT_EQ(read_parameters(dir.file("own.prm")).compare_with, own.compare_with);
+}
+
+// The paper's tau = 93 deg at alpha = 0 puts the stiff axis (1, E1 >= E2)
+// along t; tau is a direction, so -87 deg is the same axis, and 0 deg (the
+// stiff axis along n) differs.
+TEST(StudyReport, TauAtZeroTiltIsComparedAsTheStiffAxisDirection) {
+  ScratchDir dir;
+  const auto tau_verdict = [&](double tau) {
+    const StudyParameters p = tiny(dir.file("tau" + std::to_string(int(tau))), 0.5, "");
+    fitted_study(p, 0.4, 2, tau);
+    for (const Comparison& c : compare_with_paper(p, plan_study(p), StudyFolder(p.output_folder)))
+      if (c.statement.rfind("tau at alpha = 0", 0) == 0) return c.verdict + ": " + c.measured;
+    return std::string("no tau statement");
+  };
+  EXPECT_EQ(tau_verdict(90), "agrees: 90.0 ± 1.0 deg: the stiff axis along t, 3.0 deg from the paper's");
+  EXPECT_EQ(tau_verdict(-87), "agrees: -87.0 ± 1.0 deg: the stiff axis along t, 0.0 deg from the paper's");
+  EXPECT_EQ(tau_verdict(0), "differs: 0.0 ± 1.0 deg: the stiff axis along n, 87.0 deg from the paper's");
 }

@@ -311,9 +311,10 @@ std::vector<Comparison> compare_with_paper(const StudyParameters& p, const Study
   }
 
   {
-    Comparison c{"tau at alpha = 0 (GG): principal axes along t and n",
-                 "93 deg, 90 expected by symmetry (a few degrees of precision); compared modulo 90 deg, since the "
-                 "canonical form E2 <= E1 may swap the axes"};
+    // With E2 <= E1 (orthofit's canonical form) axis 1 is the stiff one, and
+    // an axis is a direction: tau is compared modulo 180 deg.
+    Comparison c{"tau at alpha = 0 (GG): the stiff axis 1 (E1 >= E2) along t, the soft one along n",
+                 "93 deg (90 expected by symmetry; a few degrees of precision)"};
     const auto it = r.fits.find({"GG", model});
     bool have = false;
     if (it != r.fits.end() && !it->second.rows.empty()) {
@@ -322,8 +323,10 @@ std::vector<Comparison> compare_with_paper(const StudyParameters& p, const Study
       if (std::abs(t.number(i, "alpha_deg")) < 0.5) {
         have = true;
         const double tau = t.number(i, "tau_deg"), err = t.number(i, "tau_deg_err");
-        const double off = std::abs(tau - 90 * std::round(tau / 90));
-        c.measured = with_error(tau, err) + " deg (" + fixed(off, 1) + " deg from an axis)";
+        const double off = std::abs(tau - 93 - 180 * std::round((tau - 93) / 180));
+        const double from_n = std::abs(tau - 180 * std::round(tau / 180));
+        c.measured = with_error(tau, err) + " deg: the stiff axis " + (from_n < 45 ? "along n" : "along t") + ", " +
+                     fixed(off, 1) + " deg from the paper's";
         c.verdict = verdict(true, off <= 3 + 2 * (std::isfinite(err) ? err : 0));
       }
     }
@@ -544,7 +547,8 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
     o << "\nA verdict needs the stages behind it: alpha_c the critical scan, phi and Z the micro stage (GG at "
          "alpha = 0), the drops the fits of at least two angles, n70 and omega70 the modes stage. Tolerances: "
          "alpha_c within the paper's transition width (0.5 deg); phi within 2 standard errors or 0.003; a factor "
-         "'about 2' between 1.5 and 2.5; tau within 3 deg plus 2 sigma of an axis; n70 between 14 and 26.\n";
+         "'about 2' between 1.5 and 2.5; tau within 3 deg plus 2 sigma of the paper's 93 deg, modulo 180 (axis 1 "
+         "is the stiff one); n70 between 14 and 26.\n";
   });
   return path;
 }
