@@ -39,7 +39,17 @@ def main(argv):
         else:
             tables.append((a, label))
             label = ""
-    fig, axes = plt.subplots(2, 2, figsize=(9, 6.5), constrained_layout=True, sharex=True)
+    # Labelled studies get a legend row of their own below the panels: long
+    # labels inside a panel would hide its points.
+    labelled = any(study for _, study in tables)
+    fig, grid = plt.subplots(3 if labelled else 2, 2, figsize=(9, 8.2 if labelled else 6.5), constrained_layout=True,
+                             sharex=True, gridspec_kw={"height_ratios": [1, 1, 0.3] if labelled else [1, 1]})
+    axes = grid[:2]
+    if labelled:
+        for ax in grid[2]:
+            ax.remove()
+        for ax in axes[1]:  # sharex had left the tick labels to the removed row
+            ax.tick_params(labelbottom=True)
     for path, study in tables:
         rows = read_table(path)
         by_prep = {}
@@ -56,7 +66,10 @@ def main(argv):
         ax.set_xlabel(r"$\alpha$ (deg)")
     for ax in axes.flat:
         ax.grid(alpha=0.3)
-    axes[0][0].legend(fontsize=8)
+    if labelled:
+        fig.legend(*axes[0][0].get_legend_handles_labels(), loc="lower center", fontsize=8)
+    else:
+        axes[0][0].legend(fontsize=8)
     save(fig, out)
     return 0
 
