@@ -102,16 +102,22 @@ Results collect(const StudyPlan& plan, const StudyFolder& f) {
   return r;
 }
 
-// alpha_c of a critical scan's table, NaN when it has none.
-double alpha_c_of(const Table& scan) {
-  const auto it = scan.header.find("alpha_c_deg");
-  if (it == scan.header.end()) return nan_value;
+// The value of a table's cell or header entry, NaN when absent or not a number.
+double number_in(const std::map<std::string, std::string>& entries, const std::string& key) {
+  const auto it = entries.find(key);
+  if (it == entries.end()) return nan_value;
   try {
     return std::stod(it->second);
   } catch (const std::exception&) {
     return nan_value;
   }
 }
+
+// alpha_c of a critical scan's table, NaN when it has none.
+double alpha_c_of(const Table& scan) { return number_in(scan.header, "alpha_c_deg"); }
+
+// The angle between two directions, deg, in [0, 90]: an axis is a direction modulo 180 deg.
+double axis_distance_deg(double a, double b) { return std::abs(a - b - 180 * std::round((a - b) / 180)); }
 
 MeanError modes_column(const Table& t, const std::string& column) {
   std::vector<double> v;
@@ -186,14 +192,7 @@ std::string csv_safe(std::string text) {
 }  // namespace
 
 double Table::number(std::size_t row, const std::string& column) const {
-  if (row >= rows.size()) return nan_value;
-  const auto it = rows[row].find(column);
-  if (it == rows[row].end()) return nan_value;
-  try {
-    return std::stod(it->second);
-  } catch (const std::exception&) {
-    return nan_value;
-  }
+  return row < rows.size() ? number_in(rows[row], column) : nan_value;
 }
 
 Table read_table(const std::string& path) {
@@ -323,9 +322,9 @@ std::vector<Comparison> compare_with_paper(const StudyParameters& p, const Study
       if (std::abs(t.number(i, "alpha_deg")) < 0.5) {
         have = true;
         const double tau = t.number(i, "tau_deg"), err = t.number(i, "tau_deg_err");
-        const double off = std::abs(tau - 93 - 180 * std::round((tau - 93) / 180));
-        const double from_n = std::abs(tau - 180 * std::round(tau / 180));
-        c.measured = with_error(tau, err) + " deg: the stiff axis " + (from_n < 45 ? "along n" : "along t") + ", " +
+        const double off = axis_distance_deg(tau, 93);
+        c.measured = with_error(tau, err) + " deg: the stiff axis " +
+                     (axis_distance_deg(tau, 0) < 45 ? "along n" : "along t") + ", " +
                      fixed(off, 1) + " deg from the paper's";
         c.verdict = verdict(true, off <= 3 + 2 * (std::isfinite(err) ? err : 0));
       }
