@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <mutex>
@@ -96,16 +97,19 @@ struct SyntheticLayer {
   std::vector<double> angles;  // of the preparations made, in any order
   int realizations = 0;
   bool seeds_follow_the_rule = true;
+  // Whether realization r comes to rest at alpha.
+  std::function<bool(double, int)> at_rest = [](double alpha, int) { return alpha < synthetic_alpha_c; };
   std::function<Preparation(const PrepareOptions&)> function() {
     return [this](const PrepareOptions& po) {
       std::lock_guard<std::mutex> lock(m);
       ++calls;
       angles.push_back(po.alpha_deg);
-      bool known = false;
-      for (int r = 0; r < realizations; ++r) known = known || po.seed == critical_seed(5, po.alpha_deg, r);
-      seeds_follow_the_rule = seeds_follow_the_rule && known;
+      int known = -1;
+      for (int r = 0; r < realizations; ++r)
+        if (po.seed == critical_seed(5, po.alpha_deg, r)) known = r;
+      seeds_follow_the_rule = seeds_follow_the_rule && known >= 0;
       Preparation prep;
-      prep.status = po.alpha_deg < synthetic_alpha_c ? RelaxStatus::at_rest : RelaxStatus::flowing;
+      prep.status = at_rest(po.alpha_deg, known) ? RelaxStatus::at_rest : RelaxStatus::flowing;
       return prep;
     };
   }
@@ -247,5 +251,92 @@ TEST(Critical, ACrossingAtAnEndOfTheRangeIsNotRefined) {
   h = csv_header(dir + "/high/scan.csv");
   EXPECT_EQ(h.get("refinement"), "none: the static fraction stays above 1/2 at every angle (alpha_c above the range)");
   EXPECT_EQ(h.get("alpha_c_deg"), "nan");
+  std::filesystem::remove_all(dir);
+}
+
+// Bisection on the same synthetic layers: the grid scan's bracket, points and
+// alpha_c from the few angles a bisection of 11 visits, then outward to the
+// nearest all-static and all-flowing angles.
+namespace {
+
+std::vector<double> angles_of(const CriticalScan& scan) {
+  std::vector<double> v;
+  for (const auto& p : scan.points) v.push_back(p.alpha_deg);
+  return v;
+}
+
+}  // namespace
+
+TEST(Critical, BisectionFindsTheGridsBracketFromFewerAngles) {
+  const std::string dir = fresh_dir("bisection");
+  SyntheticLayer step;  // static iff alpha < 17.3
+  CriticalOptions o = refined_scan(dir + "/step", degrees(12, 22, 1), 3, step);
+  o.search = CriticalSearch::bisection;
+  const CriticalScan scan = run_critical_scan(o);
+  // Indices 0..10 (12..22 deg): mid 5 (17, static), 8 (20, flowing), 6 (18,
+  // flowing): bracket [17, 18], already all static and all flowing; then the
+  // refined 17.25, 17.5, 17.75 as in the grid scan above.
+  EXPECT_EQ(angles_of(scan), (std::vector<double>{17, 17.25, 17.5, 17.75, 18, 20}));
+  EXPECT_EQ(scan.bracket_deg, (std::vector<double>{17, 18}));
+  EXPECT_DOUBLE_EQ(critical_angle(scan.points), 17.375);
+  EXPECT_EQ(step.calls, 6 * 3);
+  EXPECT_TRUE(step.seeds_follow_the_rule);
+  const Header h = csv_header(dir + "/step/scan.csv");
+  EXPECT_EQ(h.get("search"), "bisection");
+  EXPECT_EQ(h.get("coarse_alpha_deg"), "12:22:1");
+  EXPECT_EQ(h.get("bracket_deg"), "17, 18");
+
+  // A graded transition: realization r is static iff alpha < 16 + r / 2, so
+  // the static fractions of 4 are 1 at 15, 3/4 at 16, 1/4 at 17, 0 at 18 and
+  // alpha_c = 16 + (3/4 - 1/2) / (3/4 - 1/4) = 16.5.  Bisection: 17 (1/4), 14
+  // (1), 15 (1), 16 (3/4), bracket [16, 17]; outward: 15 (all static) below,
+  // 18 (all flowing) above.  A grid scan gives the same counts at these angles.
+  const auto graded = [](double alpha, int r) { return alpha < 16 + 0.5 * r; };
+  SyntheticLayer bisected, gridded;
+  bisected.at_rest = gridded.at_rest = graded;
+  CriticalOptions b = small_scan(dir + "/graded_b", degrees(12, 22, 1), 4);
+  b.search = CriticalSearch::bisection;
+  b.make_layer = bisected.function();
+  bisected.realizations = 4;
+  CriticalOptions g = small_scan(dir + "/graded_g", degrees(12, 22, 1), 4);
+  g.make_layer = gridded.function();
+  gridded.realizations = 4;
+  const CriticalScan sb = run_critical_scan(b), sg = run_critical_scan(g);
+  EXPECT_EQ(angles_of(sb), (std::vector<double>{14, 15, 16, 17, 18}));
+  EXPECT_EQ(bisected.calls, 5 * 4);
+  EXPECT_EQ(gridded.calls, 11 * 4);
+  for (const auto& p : sb.points) {
+    const auto& q = sg.points[std::size_t(std::lround(p.alpha_deg - 12))];
+    EXPECT_EQ(q.alpha_deg, p.alpha_deg);
+    EXPECT_EQ(q.at_rest, p.at_rest) << p.alpha_deg;
+  }
+  EXPECT_DOUBLE_EQ(critical_angle(sb.points), 16.5);
+  EXPECT_DOUBLE_EQ(critical_angle(sg.points), 16.5);
+
+  // A bisection in a grid scan's work folder resumes every angle it visits.
+  SyntheticLayer resumed;
+  resumed.at_rest = graded;
+  CriticalOptions again = small_scan(dir + "/graded_g", degrees(12, 22, 1), 4);
+  again.search = CriticalSearch::bisection;
+  again.make_layer = resumed.function();
+  resumed.realizations = 4;
+  EXPECT_EQ(run_critical_scan(again).resumed, 5 * 4);
+  EXPECT_EQ(resumed.calls, 0);
+
+  // Everything flows: the halving runs down to the first angle and nothing
+  // is added around it (no crossing inside the range).
+  SyntheticLayer flowing;
+  flowing.at_rest = [](double, int) { return false; };
+  CriticalOptions f = refined_scan(dir + "/flowing", degrees(12, 22, 1), 2, flowing);
+  f.search = CriticalSearch::bisection;
+  const CriticalScan sf = run_critical_scan(f);
+  EXPECT_EQ(angles_of(sf), (std::vector<double>{12, 14, 17}));  // mids 5, 2, 0
+  EXPECT_TRUE(sf.bracket_deg.empty());
+
+  CriticalOptions one = small_scan(dir + "/one", {17}, 2);
+  one.search = CriticalSearch::bisection;
+  EXPECT_THROW(run_critical_scan(one), std::invalid_argument);
+  EXPECT_EQ(parse_search("bisection"), CriticalSearch::bisection);
+  EXPECT_THROW(parse_search("binary"), std::invalid_argument);
   std::filesystem::remove_all(dir);
 }

@@ -102,6 +102,14 @@ TEST(StudyFolder, DryRunShowsStatesCommandsAndAnEstimateFromRecords) {
   EXPECT_NEAR(refined_cost.remaining(0).seconds, 3 + 23 * 10 * layer / 3, 1e-9);
   EXPECT_NE(refined_cost.remaining(0).basis.find("21 coarse + 2 refined angles (one bracket)"), std::string::npos)
       << refined_cost.remaining(0).basis;
+  // By bisection: ceil(log2(21 + 1)) = 5 angles to the bracket, one step outward on each side: 7, then the 2 refined.
+  refined.critical_search = "bisection";
+  const StudyPlan bisected_plan = plan_study(refined);
+  const CostModel bisected_cost(bisected_plan, refined, f);
+  EXPECT_NEAR(bisected_cost.remaining(0).seconds, 3 + 9 * 10 * layer / 3, 1e-9);
+  EXPECT_NE(bisected_cost.remaining(0).basis.find("7 coarse angles by bisection + 2 refined (one bracket)"),
+            std::string::npos)
+      << bisected_cost.remaining(0).basis;
 
   RunRequest r;
   r.parameters = p;

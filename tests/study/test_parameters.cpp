@@ -85,6 +85,7 @@ TEST(StudyParameters, TheShippedPresetsAreValid) {
   EXPECT_GE(paper.alphas_of("GG").size(), 9u);
   EXPECT_GE(paper.alphas_of("RL").size(), 9u);
   EXPECT_GT(paper.critical_refine, 0);
+  EXPECT_EQ(paper.critical_search, "bisection");
 }
 
 TEST(StudyParameters, BadValuesAreRefusedInOneLineNamingTheParameter) {
@@ -105,6 +106,8 @@ TEST(StudyParameters, BadValuesAreRefusedInOneLineNamingTheParameter) {
   check("subsection critical angle\n  set alpha = 17\n  set refine step = 0.25\nend\n",
         "critical angle/refine step");
   check("subsection critical angle\n  set refine step = -0.25\nend\n", "refine step");
+  check("subsection critical angle\n  set alpha = 17\n  set search = bisection\nend\n", "critical angle/search");
+  check("subsection critical angle\n  set search = binary\nend\n", "search");
   check("subsection fits\n  set models = magic\nend\n", "models");
   check("subsection execution\n  set threads = -1\nend\n", "threads");
   check("set no such thing = 1\n", "no such thing");

@@ -124,6 +124,19 @@ TEST(StudyPlan, ARefineStepChangesTheCriticalScansOnlyAndReachesTheirCommand) {
   EXPECT_EQ(plan_study(small()).stages.at(0).key.find("--refine"), std::string::npos);  // 0: off, as before
 }
 
+TEST(StudyPlan, ABisectionChangesTheCriticalScansOnlyAndAGridKeepsTheirOldKey) {
+  const auto base = folder_by_label(small());
+  StudyParameters bisected = small();
+  bisected.critical_search = "bisection";
+  std::vector<std::string> changed;
+  for (const auto& [label, folder] : folder_by_label(bisected))
+    if (base.at(label) != folder) changed.push_back(label.substr(0, label.find(' ')));
+  EXPECT_EQ(changed, (std::vector<std::string>{"critical", "critical"}));
+  EXPECT_NE(plan_study(bisected).stages.at(0).key.find(" --search bisection"), std::string::npos);
+  // grid, the default, adds nothing: the folders of scans made before the option stay theirs.
+  EXPECT_EQ(plan_study(small()).stages.at(0).key.find("--search"), std::string::npos);
+}
+
 TEST(StudyPlan, MoreRealizationsKeepTheEnsembleFoldersAndChangeWhatReadsThem) {
   // The ensemble's folder leaves the count out (dem-layer reuses its finished
   // records); the fits and micro read every realization, so theirs change;

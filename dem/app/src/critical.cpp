@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 
 namespace granular::dem {
@@ -26,12 +27,24 @@ int critical_main(int argc, const char* const* argv) {
   cl.option("alpha", "angles, deg: a single value or a:b:step", alpha);
   cl.option("refine", "then angles by this step (deg, below the --alpha step) inside the bracket where the static "
             "fraction crosses 1/2", co.refine_step_deg);
+  std::string search = "grid";
+  cl.option("search", "grid: every --alpha angle; bisection: those a bisection of the static fraction visits, "
+            "then outward to all static below and all flowing above (about half the preparations of a grid; "
+            "assumes the fraction falls with alpha; one angle at a time, so at most --realizations ranks work)",
+            search);
   cl.option("realizations", "preparations per angle", co.realizations);
   cl.option("threads", "threads per process", co.threads);
   cl.option("out", "CSV file (PNG beside it; work files in OUT.work/)", co.out_csv);
   if (!cl.parse(argc, argv)) return 0;
   if (co.realizations < 1 || co.threads < 1) throw UsageError("--realizations and --threads must be >= 1");
   co.alpha_deg = parse_range(alpha, "--alpha");
+  try {
+    co.search = parse_search(search);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--search: ") + e.what());
+  }
+  if (co.search == CriticalSearch::bisection && co.alpha_deg.size() < 2)
+    throw UsageError("--search bisection needs a range a:b:step of at least two angles");
   for (double a : co.alpha_deg)
     if (!(std::abs(a) < 90)) throw UsageError("--alpha " + format_double(a) + " is out of (-90, 90) deg");
   if (cl.given("refine")) {

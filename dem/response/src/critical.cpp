@@ -128,6 +128,14 @@ std::vector<double> refined_angles(double low_deg, double high_deg, double step_
   }
 }
 
+std::string search_name(CriticalSearch search) { return search == CriticalSearch::grid ? "grid" : "bisection"; }
+
+CriticalSearch parse_search(const std::string& name) {
+  if (name == "grid") return CriticalSearch::grid;
+  if (name == "bisection") return CriticalSearch::bisection;
+  throw std::invalid_argument("unknown search '" + name + "' (grid or bisection)");
+}
+
 std::string refinement_problem(const std::vector<double>& alpha_deg, double step) {
   if (!(step > 0)) return "the refine step " + format_double(step) + " deg must be > 0";
   std::vector<long> a;
@@ -239,6 +247,34 @@ private:
   int done_ = 0, resumed_ = 0, total_ = 0;      // this rank's
 };
 
+// The coarse angles (sorted) that a bisection visits, sorted: the crossing of
+// 1/2 by halving [lo, hi] (the static fraction above 1/2 at lo, at or below
+// it at hi; the ends of the range stand for both until visited), then, when
+// the crossing is inside the range, steps down to the nearest all-static angle
+// and up to the nearest all-flowing one.  On a static fraction that falls
+// with alpha these give the points of a grid scan near the crossing.
+std::vector<CriticalPoint> bisect(const std::vector<long>& alphas, ScanRunner& runner) {
+  std::map<long, CriticalPoint> visited;  // by index
+  const auto fraction = [&](long i) {
+    auto it = visited.find(i);
+    if (it == visited.end()) it = visited.emplace(i, runner.run({alphas[std::size_t(i)]}).front()).first;
+    return it->second.fraction();
+  };
+  const long n = long(alphas.size());
+  long lo = -1, hi = n;
+  while (hi - lo > 1) {
+    const long mid = (lo + hi) / 2;
+    (fraction(mid) > 0.5 ? lo : hi) = mid;
+  }
+  if (lo >= 0 && hi < n) {
+    for (long i = lo; i > 0 && fraction(i) < 1;) fraction(--i);
+    for (long i = hi; i + 1 < n && fraction(i) > 0;) fraction(++i);
+  }
+  std::vector<CriticalPoint> pts;
+  for (const auto& [i, p] : visited) pts.push_back(p);
+  return pts;
+}
+
 // Adds the refined angles of a coarse scan (points sorted by alpha) and says
 // what was done in the header.
 void refine(CriticalScan& scan, ScanRunner& runner, double step, Header& h) {
@@ -275,20 +311,20 @@ CriticalScan run_critical_scan(const CriticalOptions& o) {
     if (std::count(alphas.begin(), alphas.end(), alphas.back()) > 1)
       throw std::invalid_argument("alpha " + format_double(a) + " deg is listed twice");
   }
-  const bool refined = o.refine_step_deg != 0;
+  const bool refined = o.refine_step_deg != 0, bisection = o.search == CriticalSearch::bisection;
   if (refined) {
     const std::string why = refinement_problem(o.alpha_deg, o.refine_step_deg);
     if (!why.empty()) throw std::invalid_argument(why);
-    std::sort(alphas.begin(), alphas.end());
   }
+  if (bisection && alphas.size() < 2) throw std::invalid_argument("a bisection needs at least two angles");
+  if (refined || bisection) std::sort(alphas.begin(), alphas.end());
   ScanRunner runner(o);
   CriticalScan scan;
-  scan.points = runner.run(alphas);
+  scan.points = bisection ? bisect(alphas, runner) : runner.run(alphas);
   Header h = critical_header(o);
-  if (refined) {
-    h.set("coarse_alpha_deg", range_text(alphas));
-    refine(scan, runner, o.refine_step_deg, h);
-  }
+  if (bisection) h.set("search", search_name(o.search));
+  if (refined || bisection) h.set("coarse_alpha_deg", range_text(alphas));
+  if (refined) refine(scan, runner, o.refine_step_deg, h);
   scan.resumed = runner.resumed();
   const std::vector<CriticalPoint>& pts = scan.points;
   if (mpi_rank() == 0) {

@@ -26,15 +26,18 @@ double reference_seconds(int grains) { return 0.035 * grains / 1000.0; }
 // floor(L / h) = 6 of them at L / h = 6.85 (width_over_h 7 nominal).
 int responses_per_packing(const StudyParameters& p) { return int(p.theta.size()) * std::min(p.positions, 6); }
 
-// The angles of a critical scan: the coarse ones, and with a refine step those
-// that dem-layer adds inside one coarse step (the bracket of the crossing,
-// assumed inside the range: none are added when it is at an end).
+// The angles of a critical scan: the coarse ones (a bisection of n visits
+// about log2(n + 1) and one step outward on each side), and with a refine
+// step those that dem-layer adds inside one coarse step (the bracket of the
+// crossing, assumed inside the range: none are added when it is at an end).
 struct ScanAngles {
   int coarse = 0, refined = 0;
 };
 ScanAngles critical_scan_angles(const StudyParameters& p) {
   const std::vector<double> coarse = parse_range(p.critical_alpha, "alpha");
-  ScanAngles n{int(coarse.size()), 0};
+  const int n_grid = int(coarse.size());
+  const int n_bisected = std::min(n_grid, int(std::ceil(std::log2(n_grid + 1.0))) + 2);
+  ScanAngles n{p.critical_search == "bisection" ? n_bisected : n_grid, 0};
   if (p.critical_refine > 0 && coarse.size() > 1)
     n.refined = int(std::ceil((coarse[1] - coarse[0]) / p.critical_refine - 1e-6)) - 1;
   return n;
@@ -108,9 +111,12 @@ Estimate CostModel::remaining(std::size_t i) const {
       const int total = (angles.coarse + angles.refined) * p_.critical_realizations;
       const int left = std::max(0, total - folder_.finished_preparations(s));
       e.seconds = program_overhead + left * 1.5 * calibration_ * preparation_seconds(s.preparation, p_.grains) / parallel_;
+      const bool bisection = p_.critical_search == "bisection";
+      if (bisection) e.basis += ", " + std::to_string(angles.coarse) + " coarse angles by bisection";
       if (p_.critical_refine > 0)
-        e.basis += ", " + std::to_string(angles.coarse) + " coarse + " + std::to_string(angles.refined) +
-                   " refined angles (one bracket)";
+        e.basis += bisection ? " + " + std::to_string(angles.refined) + " refined (one bracket)"
+                             : ", " + std::to_string(angles.coarse) + " coarse + " + std::to_string(angles.refined) +
+                                   " refined angles (one bracket)";
       break;
     }
     case StageKind::ensemble: {

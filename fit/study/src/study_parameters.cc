@@ -76,6 +76,10 @@ void declare(ParameterHandler& prm, const StudyParameters& p) {
                     "After the scan of 'alpha', angles by this step (deg, below the step of 'alpha') inside the "
                     "bracket where the static fraction crosses 1/2: the last angle above 1/2 and the next one. 0: "
                     "no refinement.");
+  prm.declare_entry("search", p.critical_search, Patterns::Selection("grid|bisection"),
+                    "grid: every angle of 'alpha'. bisection: the angles of 'alpha' that a bisection of the static "
+                    "fraction visits, then outward to the nearest all-static and all-flowing ones (the grid's "
+                    "bracket and alpha_c from about half the preparations, when the fraction falls with alpha).");
   prm.leave_subsection();
 
   prm.enter_subsection("ensembles");
@@ -255,6 +259,9 @@ StudyParameters read_parameters(const std::string& path, const std::string& over
       bad("critical angle/refine step",
           format_double(p.critical_refine) + " must be below the step of 'alpha' (" + format_double(coarse) + " deg)");
   }
+  p.critical_search = prm.get("search");
+  if (p.critical_search == "bisection" && critical_alphas.size() < 2)
+    bad("critical angle/search", "bisection needs a range a:b:step in 'alpha'");
   prm.leave_subsection();
 
   prm.enter_subsection("ensembles");

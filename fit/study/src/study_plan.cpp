@@ -123,6 +123,7 @@ StudyPlan plan_study(const StudyParameters& p) {
       append(s.key_args, {"--alpha", canonical_range(p.critical_alpha), "--realizations",
                           std::to_string(p.critical_realizations)});
       if (p.critical_refine > 0) append(s.key_args, {"--refine", format_double(p.critical_refine)});
+      if (p.critical_search != "grid") append(s.key_args, {"--search", p.critical_search});
       append(s.key_args, dem_words);
       finish(s, plan, prep, "critical");
       plan.stages.push_back(s);

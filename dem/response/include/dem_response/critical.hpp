@@ -18,6 +18,8 @@
 
 namespace granular::dem {
 
+enum class CriticalSearch { grid, bisection };
+
 struct CriticalOptions {
   PrepareOptions prepare;  // alpha_deg ignored; prepare.seed: the scan seed
   std::vector<double> alpha_deg;  // used rounded to 1e-6 deg
@@ -28,6 +30,9 @@ struct CriticalOptions {
   // > 0: after the coarse angles, angles by this step inside the bracket
   // (refined_angles); below the smallest spacing of alpha_deg.  0: none.
   double refine_step_deg = 0;
+  // bisection: alpha_deg is a sorted grid of at least two angles, of which
+  // only those the search visits are run.
+  CriticalSearch search = CriticalSearch::grid;
   // After each preparation this rank finishes: (done, of them resumed, this
   // rank's total so far; it grows when refined angles are added).
   std::function<void(int, int, int)> progress;
@@ -43,7 +48,7 @@ struct CriticalPoint {
 };
 
 struct CriticalScan {
-  std::vector<CriticalPoint> points;  // in the order of options.alpha_deg; refined scans: sorted by alpha
+  std::vector<CriticalPoint> points;  // in the order of options.alpha_deg; refined and bisection scans: sorted by alpha
   int resumed = 0;  // preparations found finished in the work folder (this rank's)
   // Refined scans: the coarse bracket (empty when the crossing is at an end of
   // the range and nothing was refined) and what was done, as in the CSV header.
@@ -64,8 +69,14 @@ std::uint64_t critical_seed(std::uint64_t seed, double alpha_deg, int realizatio
 
 // Writes the CSV (alpha_deg, realizations, static, fraction_static) and a PNG;
 // a refined scan's header adds coarse_alpha_deg, refine_step_deg, refinement
-// and bracket_deg.  Throws std::invalid_argument for bad options.
+// and bracket_deg; a bisection's adds search and coarse_alpha_deg (the grid;
+// its rows are the angles visited).  Throws std::invalid_argument for bad
+// options.
 CriticalScan run_critical_scan(const CriticalOptions& options);
+
+// "grid" or "bisection"; parse_search throws std::invalid_argument otherwise.
+std::string search_name(CriticalSearch search);
+CriticalSearch parse_search(const std::string& name);
 
 // Why a refine step does not fit the coarse angles ("" when it does): it must
 // be > 0 and below their smallest spacing.

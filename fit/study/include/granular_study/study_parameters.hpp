@@ -32,6 +32,7 @@ struct StudyParameters {
   std::string critical_alpha = "18:23:0.25";  // a:b:step, deg
   int critical_realizations = 10;
   double critical_refine = 0;  // deg: angles by this step inside the bracket of the crossing; 0: none
+  std::string critical_search = "grid";  // or "bisection" (dem-layer critical --search)
 
   // subsection ensembles
   bool ensembles = true;
