@@ -10,7 +10,8 @@ add_library(dem_app
   src/micro.cpp
   src/modes.cpp
   src/fields.cpp
-  src/decompose.cpp)
+  src/decompose.cpp
+  src/jackknife.cpp)
 target_include_directories(dem_app PUBLIC include)
 target_link_libraries(dem_app PUBLIC dem_response dem_analysis dem_core granular_io)
 

@@ -1,5 +1,5 @@
 // dem-layer: the DEM of an inclined frictional granular layer.
-//   prepare | respond | ensemble | critical | vtu | micro | modes | fields | decompose   (each with --help)
+//   prepare | respond | ensemble | critical | vtu | micro | modes | fields | decompose | jackknife   (each with --help)
 #include "dem_app/commands.hpp"
 #include "granular_io/command_line.hpp"
 
@@ -24,7 +24,8 @@ const char* const usage_text =
     "  micro      microstructure statistics of snapshots\n"
     "  modes      vibration modes of a snapshot\n"
     "  fields     coarse-grained displacement and stress fields under the overload, lowest modes\n"
-    "  decompose  normal and tangential parts of an ensemble's responses -> two profile CSVs\n";
+    "  decompose  normal and tangential parts of an ensemble's responses -> two profile CSVs\n"
+    "  jackknife  the ensemble's profiles without each packing in turn -> one profile set each\n";
 
 }  // namespace
 
@@ -32,7 +33,8 @@ int main(int argc, char** argv) {
   const std::map<std::string, int (*)(int, const char* const*)> commands{
       {"prepare", run_prepare_command},   {"respond", run_respond_command}, {"ensemble", run_ensemble_command},
       {"critical", run_critical_command}, {"vtu", run_vtu_command},         {"micro", run_micro_command},
-      {"modes", run_modes_command},       {"fields", run_fields_command},   {"decompose", run_decompose_command}};
+      {"modes", run_modes_command},       {"fields", run_fields_command},   {"decompose", run_decompose_command},
+      {"jackknife", run_jackknife_command}};
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::cout << usage_text;
     return argc < 2 ? 2 : 0;

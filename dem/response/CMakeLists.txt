@@ -6,7 +6,8 @@ add_library(dem_response
   src/ensemble.cpp
   src/critical.cpp
   src/resume.cpp
-  src/load_parts.cpp)
+  src/load_parts.cpp
+  src/jackknife.cpp)
 target_include_directories(dem_response PUBLIC include)
 target_link_libraries(dem_response PUBLIC dem_core dem_analysis granular_io Threads::Threads)
 if(MPI_CXX_FOUND)

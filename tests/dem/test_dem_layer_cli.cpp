@@ -233,6 +233,35 @@ TEST_F(DemLayerCli, DecomposeGivesPartsThatRebuildEveryThetaProfile) {
   expect_refused("decompose lin_ens --theta 0,45 --out p2", 1, {"theta = 45"});
 }
 
+// The jackknife sets of a 3-packing ensemble: each the ensemble without one
+// packing; the set without the last one is, number for number, the ensemble
+// of the first two (same seed: the same packings).  (The jackknife identity
+// with the standard error holds only for packings of equal h: test_jackknife.)
+TEST_F(DemLayerCli, JackknifeSetsLeaveOnePackingOutEach) {
+  const std::string ensemble = "ensemble --protocol RL --grains 60 --alpha 5 --theta 0,30 --positions 2 --seed 7 "
+                               "--method linear";
+  ASSERT_EQ(dem_layer(ensemble + " --realizations 3 --out jk_ens").status, 0);
+  ASSERT_EQ(dem_layer(ensemble + " --realizations 2 --out jk_two").status, 0);
+  const Outcome r = dem_layer("jackknife jk_ens --out jk");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("3 jackknife sets of 2 packings"), std::string::npos) << r.out;
+  for (int k = 0; k < 3; ++k) {
+    const Profile set = read_profile(path("jk/without_r00000" + std::to_string(k) + "/") + profile_file_name(30));
+    EXPECT_EQ(set.header.number("n_realizations"), 2);
+    EXPECT_EQ(set.header.number("jackknife_left_out"), k);
+    EXPECT_EQ(set.header.get("seed"), "7");
+  }
+  for (double theta : {0.0, 30.0}) {
+    const Profile set = read_profile(path("jk/without_r000002/") + profile_file_name(theta));
+    const Profile two = read_profile(path("jk_two/") + profile_file_name(theta));
+    EXPECT_EQ(set.header.get("h_over_d"), two.header.get("h_over_d"));
+    EXPECT_EQ(set.t_over_h, two.t_over_h);
+    EXPECT_EQ(set.sigma_nn, two.sigma_nn);
+    EXPECT_EQ(set.sigma_tn_err, two.sigma_tn_err);
+  }
+  expect_refused("jackknife nowhere --out jk2", 1, {"nowhere"});
+}
+
 // Below the angle of repose every layer comes to rest, far above it none does: the static
 // fractions are 1 and 0, and alpha_c, where the interpolated fraction is 1/2, is their midpoint.
 TEST_F(DemLayerCli, CriticalScanFindsStaticAndFlowingAngles) {

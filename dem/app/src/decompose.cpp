@@ -7,8 +7,6 @@
 
 #include "granular_io/command_line.hpp"
 
-#include <algorithm>
-#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -16,18 +14,6 @@
 namespace granular::dem {
 
 namespace {
-
-// The header of one of the ensemble's profiles: the settings the parts share.
-Profile ensemble_profile(const std::string& dir) {
-  std::vector<std::string> files;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    const std::string name = entry.path().filename();
-    if (name.rfind("profile_theta", 0) == 0 && entry.path().extension() == ".csv") files.push_back(entry.path());
-  }
-  if (files.empty()) throw std::runtime_error("'" + dir + "' holds no profile_theta*.csv of an ensemble");
-  std::sort(files.begin(), files.end());
-  return read_profile(files.front());
-}
 
 int decompose_main(int argc, const char* const* argv) {
   CommandLine cl("dem-layer decompose",
@@ -45,8 +31,7 @@ int decompose_main(int argc, const char* const* argv) {
   if (out.empty()) throw UsageError("--out is required");
   require_writable_output(out, "--out", true);
   const std::string& dir = inputs[0];
-  if (!std::filesystem::is_directory(dir)) throw std::runtime_error("'" + dir + "' is not a folder");
-  Header base = ensemble_profile(dir).header;
+  Header base = read_ensemble_profiles(dir).front().header;
   o.kernel = base.get_or("cg_kernel", o.kernel);
   o.w_over_d = base.number_or("w_over_d", o.w_over_d);
   o.grid_spacing = base.number_or("grid_spacing_over_d", o.grid_spacing);

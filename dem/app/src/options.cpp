@@ -217,4 +217,18 @@ std::string ProgressArgs::label(const std::string& name) {
   return mpi_size() > 1 ? name + " [rank " + std::to_string(mpi_rank()) + "]" : name;
 }
 
+std::vector<Profile> read_ensemble_profiles(const std::string& dir) {
+  if (!std::filesystem::is_directory(dir)) throw std::runtime_error("'" + dir + "' is not a folder");
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename();
+    if (name.rfind("profile_theta", 0) == 0 && entry.path().extension() == ".csv") files.push_back(entry.path());
+  }
+  if (files.empty()) throw std::runtime_error("'" + dir + "' holds no profile_theta*.csv of an ensemble");
+  std::sort(files.begin(), files.end());
+  std::vector<Profile> profiles;
+  for (const auto& f : files) profiles.push_back(read_profile(f));
+  return profiles;
+}
+
 }  // namespace granular::dem

@@ -11,6 +11,7 @@
 //   modes     vibration modes of snapshots, D, Q, response decomposition
 //   fields    coarse-grained displacement and stress fields inside the layer, lowest modes
 //   decompose normal and tangential parts of an ensemble's responses -> two profile CSVs
+//   jackknife the ensemble's profiles without each packing in turn -> one profile set each
 #pragma once
 
 namespace granular::dem {
@@ -24,5 +25,6 @@ int run_micro_command(int argc, const char* const* argv);
 int run_modes_command(int argc, const char* const* argv);
 int run_fields_command(int argc, const char* const* argv);
 int run_decompose_command(int argc, const char* const* argv);
+int run_jackknife_command(int argc, const char* const* argv);
 
 }  // namespace granular::dem

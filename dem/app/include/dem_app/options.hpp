@@ -15,6 +15,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace granular::dem {
 
@@ -82,6 +83,11 @@ auto run_resumable(const std::string& name, const std::string& unit, const Progr
 // A snapshot that the analyses and responses accept: read (errors name the
 // file and line) and in static equilibrium (status key; absent means static).
 Packing read_static_snapshot(const std::string& path);
+
+// The profile_theta*.csv of a dem-layer ensemble folder, sorted by name
+// (throws naming the folder if it holds none): what an analysis of its
+// records takes its settings from.
+std::vector<Profile> read_ensemble_profiles(const std::string& dir);
 
 // Checked before any work, so that a long run does not end on an output it
 // cannot write: UsageError naming the option unless `path` (a file, or with

@@ -1,0 +1,163 @@
+#!/usr/bin/env python3
+"""Jackknife errors of the fitted moduli of a study, beside the errors the fit states.
+
+For every ensemble a fit stage of granular-study fitted, `dem-layer jackknife`
+writes the ensemble's profiles without each static packing in turn, and
+`orthofit --scan` fits every set with the stage's model and seed.  The
+jackknife error of a fitted number f over the n sets is
+sqrt((n - 1) / n * sum_k (f_k - mean f)^2): the spread of the moduli over
+packings, with whatever the fit's own covariance leaves out (the five theta
+profiles of a study come from the same packings and positions, so their
+errors are correlated with each other; the fit treats them as independent).
+
+    jackknife_fits.py FIT_STAGE [FIT_STAGE ...] --out DIR [--bin-dir DIR]
+
+FIT_STAGE: a granular-study fit folder (scan.csv and input/ with the
+ensembles).  Writes DIR/<ensemble>/fits.csv (the fits of its sets; a rerun
+skips the ensembles that have one), DIR/jackknife.csv (per preparation and
+alpha: each parameter, its stated error, its jackknife error and their
+ratio) and DIR/jackknife.png.  The sets themselves are removed once fitted
+(`dem-layer jackknife` writes them again from the records).
+"""
+import argparse
+import csv
+import math
+import os
+import shlex
+import shutil
+import subprocess
+import sys
+
+PARAMETERS = [("G_over_E1", "G/E1"), ("E2_over_E1", "E2/E1"), ("nu21", "nu21"), ("tau_deg", "tau (deg)")]
+
+
+def read_table(path):
+    """(header dict, rows as dicts) of a CSV with '# key: value' lines."""
+    header, lines = {}, []
+    try:
+        with open(path) as f:
+            for line in f:
+                if line.startswith("# "):
+                    key, _, value = line[2:].rstrip("\n").partition(": ")
+                    header[key] = value
+                elif line.strip():
+                    lines.append(line)
+    except OSError as e:
+        sys.exit(f"jackknife_fits.py: cannot read '{path}': {e.strerror}")
+    return header, list(csv.DictReader(lines))
+
+
+def option_of(command, name, default):
+    words = shlex.split(command)
+    return words[words.index(name) + 1] if name in words[:-1] else default
+
+
+def jackknife_error(values):
+    n = len(values)
+    mean = sum(values) / n
+    return math.sqrt((n - 1) / n * sum((v - mean) ** 2 for v in values))
+
+
+def run(args):
+    print("$ " + " ".join(shlex.quote(a) for a in args), flush=True)
+    done = subprocess.run(args, stdout=subprocess.DEVNULL)
+    if done.returncode != 0:
+        sys.exit(f"jackknife_fits.py: '{args[0]}' failed (exit {done.returncode})")
+
+
+def fit_sets(ensemble, model, seed, out, tools):
+    """DIR/<ensemble>/fits.csv, made unless there already."""
+    name = os.path.basename(os.path.normpath(ensemble))
+    folder = os.path.join(out, name)
+    table = os.path.join(folder, "fits.csv")
+    if os.path.exists(table):
+        return table
+    sets = os.path.join(folder, "sets")
+    shutil.rmtree(sets, ignore_errors=True)
+    run([tools["dem-layer"], "jackknife", ensemble, "--out", sets])
+    run([tools["orthofit"], "--scan", sets, "--model", model, "--seed", seed, "--table", table + ".tmp", "--quiet"])
+    os.replace(table + ".tmp", table)
+    shutil.rmtree(sets)
+    return table
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("stages", nargs="+", metavar="FIT_STAGE")
+    ap.add_argument("--out", required=True, help="output folder")
+    ap.add_argument("--bin-dir", default="", help="folder of dem-layer and orthofit (default: the PATH)")
+    a = ap.parse_args()
+    tools = {t: os.path.join(a.bin_dir, t) if a.bin_dir else shutil.which(t) or t for t in ("dem-layer", "orthofit")}
+    os.makedirs(a.out, exist_ok=True)
+    rows = []
+    for stage in a.stages:
+        header, full = read_table(os.path.join(stage, "scan.csv"))
+        model = option_of(header.get("command", ""), "--model", "spectral+fem")
+        seed = header.get("seed", "1")
+        inputs = os.path.join(stage, "input")
+        if not os.path.isdir(inputs):
+            sys.exit(f"jackknife_fits.py: '{stage}' has no input/ folder of ensembles")
+        for entry in sorted(os.listdir(inputs)):
+            ensemble = os.path.join(inputs, entry)
+            _, sets = read_table(fit_sets(ensemble, model, seed, a.out, tools))
+            alpha, prep = sets[0]["alpha_deg"], sets[0]["preparation"]
+            match = [r for r in full if r["preparation"] == prep and float(r["alpha_deg"]) == float(alpha)]
+            if not match:
+                sys.exit(f"jackknife_fits.py: {stage}/scan.csv has no fit of {prep} at alpha {alpha}")
+            row = {"preparation": prep, "alpha_deg": alpha, "sets": len(sets), "model": model}
+            for key, _ in PARAMETERS:
+                stated = float(match[0][key + "_err"])
+                jack = jackknife_error([float(s[key]) for s in sets])
+                row.update({key: match[0][key], key + "_err": stated, key + "_jackknife_err": jack,
+                            key + "_ratio": jack / stated})
+            rows.append(row)
+    rows.sort(key=lambda r: (r["preparation"], float(r["alpha_deg"])))
+    columns = ["preparation", "alpha_deg", "sets", "model"]
+    for key, _ in PARAMETERS:
+        columns += [key, key + "_err", key + "_jackknife_err", key + "_ratio"]
+    table = os.path.join(a.out, "jackknife.csv")
+    with open(table + ".tmp", "w") as f:
+        f.write("# kind: jackknife-fit-errors\n")
+        f.write("# command: " + " ".join(shlex.quote(x) for x in ["jackknife_fits.py"] + sys.argv[1:]) + "\n")
+        f.write("# note: *_err is the error the fit states, *_jackknife_err the delete-one jackknife over packings\n")
+        w = csv.DictWriter(f, columns, lineterminator="\n")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+    os.replace(table + ".tmp", table)
+    print(f"{'prep':4} {'alpha':>5} " + " ".join(f"{label:>16}" for _, label in PARAMETERS) + "   (jackknife / stated)")
+    for r in rows:
+        print(f"{r['preparation']:4} {r['alpha_deg']:>5} " +
+              " ".join(f"{r[k + '_jackknife_err']:9.4g} ({r[k + '_ratio']:4.1f})" for k, _ in PARAMETERS))
+    plot(rows, os.path.join(a.out, "jackknife.png"))
+    print(f"wrote {table}")
+
+
+def plot(rows, path):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("jackknife_fits.py: no matplotlib, no figure", file=sys.stderr)
+        return
+    fig, axes = plt.subplots(1, len(PARAMETERS), figsize=(13, 3.4), sharey=True)
+    for ax, (key, label) in zip(axes, PARAMETERS):
+        for prep, marker in (("GG", "o"), ("RL", "s")):
+            mine = [r for r in rows if r["preparation"] == prep]
+            if mine:
+                ax.plot([float(r["alpha_deg"]) for r in mine], [r[key + "_ratio"] for r in mine], marker=marker,
+                        label=prep)
+        ax.axhline(1, color="grey", lw=0.8)
+        ax.set_title(label)
+        ax.set_xlabel(r"$\alpha$ (deg)")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("jackknife error / stated error")
+    axes[0].legend()
+    fig.tight_layout()
+    fig.savefig(path + ".tmp.png", dpi=110)
+    os.replace(path + ".tmp.png", path)
+
+
+if __name__ == "__main__":
+    main()
