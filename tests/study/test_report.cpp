@@ -1,7 +1,8 @@
-// The report's comparison with other studies ('report/compare with'): their
-// fits appear beside this study's, labelled by what sets them apart, with the
-// drop of the moduli and its propagated error; a study not run yet leaves a
-// line instead of failing the report.
+// The report's sections built from fit tables: the comparison with other
+// studies ('report/compare with': their fits beside this study's, labelled by
+// what sets them apart, with the drop of the moduli and its propagated error;
+// a study not run yet leaves a line instead of failing the report), the tau
+// verdict, and the jackknife errors beside the stated ones.
 #include "granular_study/study_report.hpp"
 #include "study_test_support.hpp"
 
@@ -109,4 +110,32 @@ TEST(StudyReport, TauAtZeroTiltIsComparedAsTheStiffAxisDirection) {
   EXPECT_EQ(tau_verdict(90), "agrees: 90.0 ± 1.0 deg: the stiff axis along t, 3.0 deg from the paper's");
   EXPECT_EQ(tau_verdict(-87), "agrees: -87.0 ± 1.0 deg: the stiff axis along t, 0.0 deg from the paper's");
   EXPECT_EQ(tau_verdict(0), "differs: 0.0 ± 1.0 deg: the stiff axis along n, 87.0 deg from the paper's");
+}
+
+// The jackknife section: a pointer to the script while OUT/jackknife/ is
+// absent, then the table jackknife_fits.py writes, each error with its ratio
+// to the stated one (0.0088 / 0.004 = 2.2).
+TEST(StudyReport, JackknifeErrorsAppearBesideTheStatedOnesOnceComputed) {
+  ScratchDir dir;
+  const StudyParameters p = tiny(dir.file("jk"), 0.5, "");
+  fitted_study(p, 0.4, 2);
+  const auto report = [&] { return read_file(write_report(p, plan_study(p), StudyFolder(p.output_folder), "test")); };
+  const std::string before = report();
+  EXPECT_NE(before.find("## Jackknife errors of the fits\n\nNot computed: `fit/study/scripts/jackknife_fits.py " +
+                        p.output_folder + "/fits/* --out " + p.output_folder + "/jackknife`"),
+            std::string::npos)
+      << before;
+  fs::create_directories(p.output_folder + "/jackknife");
+  write_file(p.output_folder + "/jackknife/jackknife.csv",
+             "# kind: jackknife-fit-errors\n"
+             "preparation,alpha_deg,sets,model,G_over_E1,G_over_E1_err,G_over_E1_jackknife_err,G_over_E1_ratio,"
+             "E2_over_E1,E2_over_E1_err,E2_over_E1_jackknife_err,E2_over_E1_ratio,nu21,nu21_err,nu21_jackknife_err,"
+             "nu21_ratio,tau_deg,tau_deg_err,tau_deg_jackknife_err,tau_deg_ratio\n"
+             "GG,0,12,spectral,0.4,0.004,0.0088,2.2,0.7,0.005,0.01,2,0.25,0.002,0.008,4,-1.5,0.27,1.3,4.81\n");
+  const std::string after = report();
+  EXPECT_NE(after.find("| GG | 0 | 12 | 0.4000 ± 0.0088 (2.2) | 0.700 ± 0.010 (2.0) | 0.2500 ± 0.0080 (4.0) | "
+                       "-1.5 ± 1.3 (4.8) |"),
+            std::string::npos)
+      << after;
+  EXPECT_EQ(after.find("Not computed"), std::string::npos);
 }

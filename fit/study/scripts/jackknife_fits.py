@@ -59,9 +59,12 @@ def jackknife_error(values):
 
 
 def run(args):
+    """Runs a tool; its output is shown only when it fails (orthofit warns, as it should, that the sets share
+    one alpha)."""
     print("$ " + " ".join(shlex.quote(a) for a in args), flush=True)
-    done = subprocess.run(args, stdout=subprocess.DEVNULL)
+    done = subprocess.run(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if done.returncode != 0:
+        sys.stderr.write(done.stderr)
         sys.exit(f"jackknife_fits.py: '{args[0]}' failed (exit {done.returncode})")
 
 

@@ -376,6 +376,39 @@ std::vector<Comparison> compare_with_paper(const StudyParameters& p, const Study
   return out;
 }
 
+namespace {
+
+// The jackknife errors of the fits (fit/study/scripts/jackknife_fits.py writes
+// OUT/jackknife/), beside the errors the fit states; how to make them when absent.
+void write_jackknife_section(std::ostream& o, const std::string& root) {
+  o << "## Jackknife errors of the fits\n\n";
+  const std::string csv = root + "/jackknife/jackknife.csv";
+  if (!file_exists(csv)) {
+    o << "Not computed: `fit/study/scripts/jackknife_fits.py " << root << "/fits/* --out " << root
+      << "/jackknife` fits the ensembles without each packing in turn.\n\n";
+    return;
+  }
+  const Table t = read_table(csv);
+  o << "The fit of each ensemble without each packing in turn ([jackknife/jackknife.csv](jackknife/jackknife.csv)): "
+       "the value and its jackknife error over packings, and in parentheses the ratio of that error to the one "
+       "the fit states (in the tables above: the five theta profiles, made by the same packings and positions, "
+       "taken as independent).\n\n"
+    << "| preparation | alpha (deg) | sets | G/E1 | E2/E1 | nu21 | tau (deg) |\n|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    o << "| " << t.rows[i].at("preparation") << " | " << format_double(t.number(i, "alpha_deg")) << " | "
+      << format_double(t.number(i, "sets"));
+    for (const std::string key : {"G_over_E1", "E2_over_E1", "nu21", "tau_deg"})
+      o << " | " << with_error(t.number(i, key), t.number(i, key + "_jackknife_err")) << " ("
+        << fixed(t.number(i, key + "_ratio"), 1) << ")";
+    o << " |\n";
+  }
+  o << "\n";
+  if (file_exists(root + "/jackknife/jackknife.png"))
+    o << "![Jackknife error over stated error of each fitted number versus alpha.](jackknife/jackknife.png)\n\n";
+}
+
+}  // namespace
+
 std::string write_report(const StudyParameters& p, const StudyPlan& plan, const StudyFolder& f,
                          const std::string& command) {
   const Results r = collect(plan, f);
@@ -443,8 +476,12 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
       for (std::size_t i = 0; i < t.rows.size(); ++i)
         o << (i ? "," : "") << " " << format_double(t.number(i, "alpha_deg")) << " deg: "
           << format_double(t.number(i, "static")) << "/" << format_double(t.number(i, "realizations"));
+      if (t.header.count("search"))
+        o << "; coarse angles searched by " << t.header.at("search") << " over " << t.header.at("coarse_alpha_deg")
+          << " deg";
       if (t.header.count("refinement"))
-        o << "; coarse scan " << t.header.at("coarse_alpha_deg") << " deg, refinement: " << t.header.at("refinement")
+        o << (t.header.count("search") ? "" : "; coarse scan " + t.header.at("coarse_alpha_deg") + " deg")
+          << ", refinement: " << t.header.at("refinement")
           << (t.header.count("bracket_deg") ? " [" + t.header.at("bracket_deg") + "] deg" : "");
       o << "\n";
     }
@@ -479,6 +516,7 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
           << " | " << format_double(t.number(i, "n_points")) << " |\n";
       o << "\n";
     }
+    if (!r.fits.empty()) write_jackknife_section(o, root);
     if (!r.micro.empty()) {
       o << "## Microstructure (bulk, mean ± standard error over packings)\n\n"
         << "| preparation | alpha (deg) | packings | phi | Z | Z* | rattlers | mobilisation | lobes (deg) |\n"
