@@ -20,21 +20,19 @@ int decompose_main(int argc, const char* const* argv) {
                  "Normal and tangential parts of an ensemble's responses: sigma(theta) = cos(theta) R_n + sin(theta) R_t,\n"
                  "split by least squares at each load point, averaged over load points and realizations\n"
                  "(errors over realizations). Writes DIR/profile_theta+000.csv (R_n) and profile_theta+090.csv (R_t).");
-  std::vector<std::string> inputs;
-  std::string out;
+  EnsembleArgs args;
   LoadPartOptions o;
-  cl.positional("ENSEMBLE", "folder of dem-layer ensemble (realizations/ and profile_theta*.csv)", inputs);
+  args.declare(cl);
   cl.option("theta", "the theta to split, deg (default: every theta of the records)", o.theta_deg);
-  cl.option("out", "output folder", out);
   if (!cl.parse(argc, argv)) return 0;
-  if (inputs.size() != 1) throw UsageError("decompose takes one ensemble folder");
-  if (out.empty()) throw UsageError("--out is required");
-  require_writable_output(out, "--out", true);
-  const std::string& dir = inputs[0];
-  Header base = read_ensemble_profiles(dir).front().header;
-  o.kernel = base.get_or("cg_kernel", o.kernel);
-  o.w_over_d = base.number_or("w_over_d", o.w_over_d);
-  o.grid_spacing = base.number_or("grid_spacing_over_d", o.grid_spacing);
+  const std::string& dir = args.folder("decompose");
+  const std::string& out = args.out;
+  const std::vector<Profile> profiles = read_ensemble_profiles(dir);
+  const ResponseSetup setup = ensemble_setup(profiles);
+  Header base = profiles.front().header;
+  o.kernel = setup.kernel;
+  o.w_over_d = setup.w_over_d;
+  o.grid_spacing = setup.grid_spacing;
   base.set("command", cl.invocation());
   base.set("decomposed_from", dir);
   const LoadParts parts = load_part_profiles(read_records(dir), o, base);

@@ -25,23 +25,14 @@ int jackknife_main(int argc, const char* const* argv) {
                  "profiles as if r had never been made, in DIR/without_rNNNNNN/profile_theta*.csv (header\n"
                  "jackknife_left_out). Fit each set like the ensemble; the jackknife error of a fitted number f is\n"
                  "sqrt((n-1)/n sum (f_r - mean f)^2) over the n sets (fit/study/scripts/jackknife_fits.py does both).");
-  std::vector<std::string> inputs;
-  std::string out;
-  cl.positional("ENSEMBLE", "folder of dem-layer ensemble (realizations/ and profile_theta*.csv)", inputs);
-  cl.option("out", "output folder", out);
+  EnsembleArgs args;
+  args.declare(cl);
   if (!cl.parse(argc, argv)) return 0;
-  if (inputs.size() != 1) throw UsageError("jackknife takes one ensemble folder");
-  if (out.empty()) throw UsageError("--out is required");
-  require_writable_output(out, "--out", true);
-  const std::string& dir = inputs[0];
+  const std::string& dir = args.folder("jackknife");
+  const std::string& out = args.out;
   const std::vector<Profile> profiles = read_ensemble_profiles(dir);
+  const ResponseSetup setup = ensemble_setup(profiles);
   Header base = profiles.front().header;
-  ResponseSetup setup;
-  setup.theta_deg.clear();
-  for (const auto& p : profiles) setup.theta_deg.push_back(p.header.number("theta_deg"));
-  setup.kernel = base.get_or("cg_kernel", setup.kernel);
-  setup.w_over_d = base.number_or("w_over_d", setup.w_over_d);
-  setup.grid_spacing = base.number_or("grid_spacing_over_d", setup.grid_spacing);
   base.set("command", cl.invocation());
   base.set("jackknife_of", dir);
   const auto sets = jackknife_sets(read_records(dir), setup, base);

@@ -231,4 +231,27 @@ std::vector<Profile> read_ensemble_profiles(const std::string& dir) {
   return profiles;
 }
 
+ResponseSetup ensemble_setup(const std::vector<Profile>& profiles) {
+  ResponseSetup s;
+  const Header& h = profiles.front().header;
+  s.theta_deg.clear();
+  for (const auto& p : profiles) s.theta_deg.push_back(p.header.number("theta_deg"));
+  s.kernel = h.get_or("cg_kernel", s.kernel);
+  s.w_over_d = h.number_or("w_over_d", s.w_over_d);
+  s.grid_spacing = h.number_or("grid_spacing_over_d", s.grid_spacing);
+  return s;
+}
+
+void EnsembleArgs::declare(CommandLine& cl) {
+  cl.positional("ENSEMBLE", "folder of dem-layer ensemble (realizations/ and profile_theta*.csv)", inputs);
+  cl.option("out", "output folder", out);
+}
+
+const std::string& EnsembleArgs::folder(const std::string& command) const {
+  if (inputs.size() != 1) throw UsageError(command + " takes one ensemble folder");
+  if (out.empty()) throw UsageError("--out is required");
+  require_writable_output(out, "--out", true);
+  return inputs[0];
+}
+
 }  // namespace granular::dem

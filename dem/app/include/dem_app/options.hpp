@@ -88,6 +88,17 @@ Packing read_static_snapshot(const std::string& path);
 // (throws naming the folder if it holds none): what an analysis of its
 // records takes its settings from.
 std::vector<Profile> read_ensemble_profiles(const std::string& dir);
+// Their theta and coarse graining (cg_kernel, w_over_d, grid_spacing_over_d).
+ResponseSetup ensemble_setup(const std::vector<Profile>& profiles);
+
+// ENSEMBLE and --out of the commands that analyse an ensemble's records.
+struct EnsembleArgs {
+  std::vector<std::string> inputs;
+  std::string out;
+  void declare(CommandLine& cl);
+  // The ensemble folder, once one is given and --out can be written (UsageError otherwise).
+  const std::string& folder(const std::string& command) const;
+};
 
 // Checked before any work, so that a long run does not end on an output it
 // cannot write: UsageError naming the option unless `path` (a file, or with
