@@ -92,7 +92,7 @@ def main():
     a = ap.parse_args()
     tools = {t: os.path.join(a.bin_dir, t) if a.bin_dir else shutil.which(t) or t for t in ("dem-layer", "orthofit")}
     os.makedirs(a.out, exist_ok=True)
-    rows = []
+    rows, versions, seeds = [], set(), set()
     for stage in a.stages:
         header, full = read_table(os.path.join(stage, "scan.csv"))
         model = option_of(header.get("command", ""), "--model", "spectral+fem")
@@ -102,7 +102,9 @@ def main():
             sys.exit(f"jackknife_fits.py: '{stage}' has no input/ folder of ensembles")
         for entry in sorted(os.listdir(inputs)):
             ensemble = os.path.join(inputs, entry)
-            _, sets = read_table(fit_sets(ensemble, model, seed, a.out, tools))
+            set_header, sets = read_table(fit_sets(ensemble, model, seed, a.out, tools))
+            versions.add(set_header.get("version", "unknown"))
+            seeds.add(seed)
             alpha, prep = sets[0]["alpha_deg"], sets[0]["preparation"]
             match = [r for r in full if r["preparation"] == prep and float(r["alpha_deg"]) == float(alpha)]
             if not match:
@@ -122,6 +124,8 @@ def main():
     with open(table + ".tmp", "w") as f:
         f.write("# kind: jackknife-fit-errors\n")
         f.write("# command: " + " ".join(shlex.quote(x) for x in ["jackknife_fits.py"] + sys.argv[1:]) + "\n")
+        f.write("# version: " + ", ".join(sorted(versions)) + "\n")
+        f.write("# seed: " + ", ".join(sorted(seeds)) + "\n")
         f.write("# note: *_err is the error the fit states, *_jackknife_err the delete-one jackknife over packings\n")
         w = csv.DictWriter(f, columns, lineterminator="\n")
         w.writeheader()
