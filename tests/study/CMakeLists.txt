@@ -8,3 +8,10 @@ target_compile_definitions(test_study PRIVATE GRANULAR_STUDY_EXE="$<TARGET_FILE:
                                               GRANULAR_STUDY_PRESETS="${PROJECT_SOURCE_DIR}/fit/study/presets")
 add_dependencies(test_study granular-study)
 gtest_discover_tests(test_study DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# fit/study/scripts/jackknife_fits.py on a tiny fit stage of its own.
+if(GRANULAR_PYTHON)
+  add_test(NAME study.JackknifeFitsScript
+           COMMAND ${GRANULAR_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_jackknife_fits.py
+                   ${PROJECT_SOURCE_DIR}/fit/study/scripts/jackknife_fits.py $<TARGET_FILE:dem-layer> $<TARGET_FILE:orthofit>)
+  set_tests_properties(study.JackknifeFitsScript PROPERTIES TIMEOUT 300)
+endif()

@@ -1,0 +1,86 @@
+#!/usr/bin/env python3
+"""fit/study/scripts/jackknife_fits.py on a tiny fit stage (one 3-packing
+linear ensemble, spectral fit): one row per ensemble with the stage's value
+and stated error, a jackknife error that is sqrt((n-1)/n sum (f_k - mean)^2)
+of the three fits of its sets (recomputed here), their ratio, a header with
+command, version and seed; a rerun fits nothing again; a folder that is not
+a fit stage is refused in one line.
+usage: test_jackknife_fits.py SCRIPT DEM_LAYER ORTHOFIT"""
+import csv
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+
+def table(path):
+    header, lines = {}, []
+    with open(path) as f:
+        for line in f:
+            if line.startswith("# "):
+                key, _, value = line[2:].rstrip("\n").partition(": ")
+                header[key] = value
+            elif line.strip():
+                lines.append(line)
+    return header, list(csv.DictReader(lines))
+
+
+def check(condition, what):
+    if not condition:
+        sys.exit("FAILED: " + what)
+
+
+def main():
+    script, dem_layer, orthofit = sys.argv[1:4]
+    with tempfile.TemporaryDirectory() as d:
+        tools = os.path.join(d, "bin")
+        os.mkdir(tools)
+        os.symlink(dem_layer, os.path.join(tools, "dem-layer"))
+        os.symlink(orthofit, os.path.join(tools, "orthofit"))
+        ensemble = os.path.join(d, "ensembles", "RL_alpha5")
+        subprocess.run([dem_layer, "ensemble", "--protocol", "RL", "--grains", "60", "--alpha", "5", "--theta",
+                        "0,30", "--positions", "2", "--realizations", "3", "--seed", "7", "--method", "linear",
+                        "--quiet", "--out", ensemble], check=True, stdout=subprocess.DEVNULL)
+        stage = os.path.join(d, "fits", "RL_spectral")
+        os.makedirs(os.path.join(stage, "input"))
+        os.symlink(ensemble, os.path.join(stage, "input", "RL_alpha5"))
+        subprocess.run([orthofit, "--scan", os.path.join(stage, "input"), "--model", "spectral", "--seed", "1",
+                        "--table", os.path.join(stage, "scan.csv"), "--quiet"], check=True, stdout=subprocess.DEVNULL)
+        out = os.path.join(d, "jackknife")
+        run = [sys.executable, script, stage, "--out", out, "--bin-dir", tools]
+        subprocess.run(run, check=True, stdout=subprocess.DEVNULL)
+
+        header, rows = table(os.path.join(out, "jackknife.csv"))
+        _, full = table(os.path.join(stage, "scan.csv"))
+        _, sets = table(os.path.join(out, "RL_alpha5", "fits.csv"))
+        check(len(rows) == 1 and rows[0]["preparation"] == "RL" and float(rows[0]["alpha_deg"]) == 5, "one row, RL 5")
+        check(rows[0]["sets"] == "3" and len(sets) == 3, "three sets of two packings")
+        check(rows[0]["model"] == "spectral", "the stage's model")
+        check(header.get("seed") == "1" and header.get("version") and header.get("command", "").startswith(
+            "jackknife_fits.py"), "command, version and seed in the header")
+        for key in ("G_over_E1", "E2_over_E1", "nu21", "tau_deg"):
+            values = [float(s[key]) for s in sets]
+            mean = sum(values) / 3
+            jack = math.sqrt(2 / 3 * sum((v - mean) ** 2 for v in values))
+            got = float(rows[0][key + "_jackknife_err"])
+            check(abs(got - jack) <= 1e-5 * jack, f"{key}: jackknife error {got} against {jack}")
+            check(rows[0][key] == full[0][key], f"{key}: the stage's value")
+            ratio = jack / float(full[0][key + "_err"])
+            check(abs(float(rows[0][key + "_ratio"]) - ratio) <= 1e-5 * ratio, f"{key}: ratio")
+        check(not os.path.exists(os.path.join(out, "RL_alpha5", "sets")), "the sets removed once fitted")
+
+        fits = os.path.join(out, "RL_alpha5", "fits.csv")
+        before = os.stat(fits).st_mtime_ns
+        again = subprocess.run(run, check=True, capture_output=True, text=True)
+        check(os.stat(fits).st_mtime_ns == before and "$ " not in again.stdout, "a rerun fits nothing again")
+
+        bad = subprocess.run([sys.executable, script, ensemble, "--out", out, "--bin-dir", tools],
+                             capture_output=True, text=True)
+        check(bad.returncode != 0 and len(bad.stderr.strip().splitlines()) == 1 and "scan.csv" in bad.stderr,
+              "a folder that is not a fit stage: one line naming scan.csv, got " + repr(bad.stderr))
+    print("ok")
+
+
+if __name__ == "__main__":
+    main()
