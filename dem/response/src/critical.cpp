@@ -247,7 +247,7 @@ private:
   int done_ = 0, resumed_ = 0, total_ = 0;      // this rank's
 };
 
-// The coarse angles (sorted) that a bisection visits, sorted: the crossing of
+// The points of the coarse angles (sorted) that a bisection visits, by alpha: the crossing of
 // 1/2 by halving [lo, hi] (the static fraction above 1/2 at lo, at or below
 // it at hi; the ends of the range stand for both until visited), then, when
 // the crossing is inside the range, steps down to the nearest all-static angle
