@@ -6,24 +6,12 @@ of the three fits of its sets (recomputed here), their ratio, a header with
 command, version and seed; a rerun fits nothing again; a folder that is not
 a fit stage is refused in one line.
 usage: test_jackknife_fits.py SCRIPT DEM_LAYER ORTHOFIT"""
-import csv
+import importlib.util
 import math
 import os
 import subprocess
 import sys
 import tempfile
-
-
-def table(path):
-    header, lines = {}, []
-    with open(path) as f:
-        for line in f:
-            if line.startswith("# "):
-                key, _, value = line[2:].rstrip("\n").partition(": ")
-                header[key] = value
-            elif line.strip():
-                lines.append(line)
-    return header, list(csv.DictReader(lines))
 
 
 def check(condition, what):
@@ -33,6 +21,10 @@ def check(condition, what):
 
 def main():
     script, dem_layer, orthofit = sys.argv[1:4]
+    spec = importlib.util.spec_from_file_location("jackknife_fits", script)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    table = module.read_table  # the '# key: value' CSV reader of the script itself
     with tempfile.TemporaryDirectory() as d:
         tools = os.path.join(d, "bin")
         os.mkdir(tools)
