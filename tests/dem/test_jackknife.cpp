@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 using namespace granular;
 using namespace granular::dem;
@@ -43,6 +44,15 @@ std::vector<RealizationRecord> records(int realizations, int flowing) {
     out.push_back(std::move(rec));
   }
   return out;
+}
+
+// sqrt((n - 1) / n * sum (f_k - mean)^2) of the n >= 2 estimates f_k (jackknife_fits.py applies it to fits).
+double jackknife_error(const std::vector<double>& f) {
+  if (f.size() < 2) throw std::invalid_argument("a jackknife error needs at least two estimates");
+  double mean = 0, ss = 0;
+  for (double x : f) mean += x / double(f.size());
+  for (double x : f) ss += (x - mean) * (x - mean);
+  return std::sqrt(double(f.size() - 1) / double(f.size()) * ss);
 }
 
 ResponseSetup setup() {

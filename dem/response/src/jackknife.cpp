@@ -1,6 +1,5 @@
 #include "dem_response/jackknife.hpp"
 
-#include <cmath>
 #include <stdexcept>
 
 namespace granular::dem {
@@ -23,16 +22,6 @@ std::vector<JackknifeSet> jackknife_sets(const std::vector<RealizationRecord>& r
     sets.push_back({out->index, ensemble_profiles(others, setup, h)});
   }
   return sets;
-}
-
-double jackknife_error(const std::vector<double>& f) {
-  if (f.size() < 2) throw std::invalid_argument("a jackknife error needs at least two estimates");
-  double mean = 0;
-  for (double x : f) mean += x;
-  mean /= double(f.size());
-  double ss = 0;
-  for (double x : f) ss += (x - mean) * (x - mean);
-  return std::sqrt(double(f.size() - 1) / double(f.size()) * ss);
 }
 
 }  // namespace granular::dem

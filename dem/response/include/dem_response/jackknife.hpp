@@ -24,7 +24,4 @@ struct JackknifeSet {
 std::vector<JackknifeSet> jackknife_sets(const std::vector<RealizationRecord>& records, const ResponseSetup& setup,
                                          const Header& header_base);
 
-// sqrt((n - 1) / n * sum (f_k - mean)^2) of the n >= 2 estimates f_k.
-double jackknife_error(const std::vector<double>& estimates);
-
 }  // namespace granular::dem
