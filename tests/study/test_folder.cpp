@@ -146,3 +146,32 @@ TEST(StudyFolder, OnePackingThatWaitedDoesNotScaleTheEstimates) {
   write_record(f, plan.stages.at(i0), 3, 14, true, 8);
   EXPECT_NEAR(CostModel(plan, p, f).remaining(i0).seconds, 3 + 4 * 13, 1e-9);
 }
+
+// The jackknife's estimate: one fit (spectral, 0.5 s per angle at 3 theta;
+// 2 theta here) per static packing of each ensemble with two at least, its
+// n sets of n - 1 packings coarse-grained again (8 responses per packing,
+// 0.0016 s x 0.2 each at 200 grains), and two program starts (3 s) per
+// ensemble; an ensemble already fitted costs nothing.  alpha 0: 3 static of
+// 4; alpha 10: 1 static (no jackknife).
+TEST(StudyFolder, AJackknifeCostsOneFitPerStaticPackingOfEachAngle) {
+  ScratchDir dir;
+  StudyParameters p = tiny(dir.path());
+  p.fit_jackknife = true;
+  const StudyPlan plan = plan_study(p);
+  const StudyFolder f(p.output_folder);
+  const std::size_t e0 = plan.ensemble_of("GG", 0), e10 = plan.ensemble_of("GG", 10);
+  for (int r = 0; r < 4; ++r) write_record(f, plan.stages.at(e0), r, 10, r != 2, 8);
+  for (int r = 0; r < 4; ++r) write_record(f, plan.stages.at(e10), r, 10, r == 0, 8);
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < plan.stages.size(); ++i)
+    if (plan.stages[i].kind == StageKind::jackknife) j = i;
+  ASSERT_GT(j, 0u);
+  const Estimate e = CostModel(plan, p, f).remaining(j);
+  EXPECT_NEAR(e.seconds, 3 + 2 * 3 + 3 * 2 * 8 * 0.0016 * 0.2 + 3 * 0.5 * 2 / 3.0, 1e-9);
+  EXPECT_EQ(e.basis, "model, 3 sets to fit");
+  const std::string fitted = f.path(plan.stages[j]) + "/" + fs::path(plan.stages[e0].folder).filename().string();
+  fs::create_directories(fitted);
+  write_file(fitted + "/fits.csv", "alpha_deg\n0\n");
+  EXPECT_NEAR(CostModel(plan, p, f).remaining(j).seconds, 3, 1e-9);
+  EXPECT_EQ(f.finished_parts(plan.stages[j]), 1);
+}

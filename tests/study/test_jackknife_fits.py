@@ -3,8 +3,10 @@
 linear ensemble, spectral fit): one row per ensemble with the stage's value
 and stated error, a jackknife error that is sqrt((n-1)/n sum (f_k - mean)^2)
 of the three fits of its sets (recomputed here), their ratio, a header with
-command, version and seed; a rerun fits nothing again; a folder that is not
-a fit stage is refused in one line.
+command, version and seed; an ensemble of one static packing left out; a
+rerun fits nothing again; a folder that is not a fit stage is refused in one
+line; the sets are fitted with the fit's own options less its inputs and
+outputs.
 usage: test_jackknife_fits.py SCRIPT DEM_LAYER ORTHOFIT"""
 import importlib.util
 import math
@@ -34,17 +36,26 @@ def main():
         subprocess.run([dem_layer, "ensemble", "--protocol", "RL", "--grains", "60", "--alpha", "5", "--theta",
                         "0,30", "--positions", "2", "--realizations", "3", "--seed", "7", "--method", "linear",
                         "--quiet", "--out", ensemble], check=True, stdout=subprocess.DEVNULL)
+        single = os.path.join(d, "ensembles", "RL_alpha0")
+        subprocess.run([dem_layer, "ensemble", "--protocol", "RL", "--grains", "60", "--alpha", "0", "--theta",
+                        "0,30", "--positions", "2", "--realizations", "1", "--seed", "7", "--method", "linear",
+                        "--quiet", "--out", single], check=True, stdout=subprocess.DEVNULL)
         stage = os.path.join(d, "fits", "RL_spectral")
         os.makedirs(os.path.join(stage, "input"))
         os.symlink(ensemble, os.path.join(stage, "input", "RL_alpha5"))
+        os.symlink(single, os.path.join(stage, "input", "RL_alpha0"))
         subprocess.run([orthofit, "--scan", os.path.join(stage, "input"), "--model", "spectral", "--seed", "1",
                         "--table", os.path.join(stage, "scan.csv"), "--quiet"], check=True, stdout=subprocess.DEVNULL)
         out = os.path.join(d, "jackknife")
         run = [sys.executable, script, stage, "--out", out, "--bin-dir", tools]
-        subprocess.run(run, check=True, stdout=subprocess.DEVNULL)
+        first = subprocess.run(run, check=True, capture_output=True, text=True)
+        check("RL_alpha0: fewer than two static packings, no jackknife" in first.stdout,
+              "the one-packing ensemble named as left out: " + first.stdout)
+        check(not os.path.exists(os.path.join(out, "RL_alpha0")), "nothing written for it")
 
         header, rows = table(os.path.join(out, "jackknife.csv"))
         _, full = table(os.path.join(stage, "scan.csv"))
+        full = [r for r in full if float(r["alpha_deg"]) == 5]
         _, sets = table(os.path.join(out, "RL_alpha5", "fits.csv"))
         check(len(rows) == 1 and rows[0]["preparation"] == "RL" and float(rows[0]["alpha_deg"]) == 5, "one row, RL 5")
         check(rows[0]["sets"] == "3" and len(sets) == 3, "three sets of two packings")
@@ -71,6 +82,8 @@ def main():
                              capture_output=True, text=True)
         check(bad.returncode != 0 and len(bad.stderr.strip().splitlines()) == 1 and "scan.csv" in bad.stderr,
               "a folder that is not a fit stage: one line naming scan.csv, got " + repr(bad.stderr))
+    check(module.fit_options("orthofit --scan in --model fem --table=t.csv --seed 3 --quiet --starts 2 --plot p.png")
+          == ["--model", "fem", "--seed", "3", "--starts", "2"], "the fit's options, less input and outputs")
     print("ok")
 
 

@@ -167,6 +167,56 @@ TEST(StudyPlan, MoreRealizationsKeepTheEnsembleFoldersAndChangeWhatReadsThem) {
   EXPECT_NE(modes_folder(few), modes_folder(fewer));
 }
 
+// The jackknife of each fit: one stage per fit, after every other, reading
+// that fit; its folder follows the fit's (a changed fit seed or ensemble
+// count makes a new one) and nothing else; none without fits.
+TEST(StudyPlan, AJackknifePerFitFollowsItsFit) {
+  StudyParameters p = small();
+  p.fit_jackknife = true;
+  const StudyPlan plan = plan_study(p);
+  int jackknives = 0;
+  for (std::size_t i = 0; i < plan.stages.size(); ++i) {
+    const Stage& s = plan.stages[i];
+    if (s.kind != StageKind::jackknife) {
+      EXPECT_EQ(jackknives, 0) << "a jackknife before " << s.folder;
+      continue;
+    }
+    ++jackknives;
+    ASSERT_EQ(s.inputs.size(), 1u);
+    const Stage& fit = plan.stages[s.inputs[0]];
+    EXPECT_EQ(fit.kind, StageKind::fit);
+    EXPECT_EQ(fit.preparation, s.preparation);
+    EXPECT_EQ(fit.model, s.model);
+    EXPECT_EQ(s.folder.rfind("jackknife/" + s.preparation + "_" + s.model + "-", 0), 0u) << s.folder;
+  }
+  EXPECT_EQ(jackknives, 4);  // 2 preparations x 2 models
+  // The other stages are those of the study without it.
+  StudyParameters without = small();
+  std::vector<std::string> others;
+  for (const auto& s : plan.stages)
+    if (s.kind != StageKind::jackknife) others.push_back(s.folder);
+  EXPECT_EQ(others, folders(without));
+
+  const auto jackknife_folders = [](const StudyParameters& q) {
+    std::vector<std::string> v;
+    for (const auto& s : plan_study(q).stages)
+      if (s.kind == StageKind::jackknife) v.push_back(s.folder);
+    return v;
+  };
+  StudyParameters reseeded = p, threaded = p, grown = p, unfitted = p;
+  reseeded.fit_seed = 2;
+  threaded.threads = 7;
+  grown.realizations = 5;
+  unfitted.fits = false;
+  const auto base = jackknife_folders(p);
+  for (std::size_t k = 0; k < base.size(); ++k) {
+    EXPECT_NE(jackknife_folders(reseeded)[k], base[k]);
+    EXPECT_NE(jackknife_folders(grown)[k], base[k]);
+  }
+  EXPECT_EQ(jackknife_folders(threaded), base);
+  EXPECT_TRUE(jackknife_folders(unfitted).empty());
+}
+
 TEST(StudyPlan, OptionsSplitLikeAShell) {
   EXPECT_EQ(split_words(" --a 1  --b 'x y' \"z\"", "w"), (std::vector<std::string>{"--a", "1", "--b", "x y", "z"}));
   EXPECT_THROW(split_words("--a 'open", "DEM/extra options"), ParameterError);

@@ -112,30 +112,52 @@ TEST(StudyReport, TauAtZeroTiltIsComparedAsTheStiffAxisDirection) {
   EXPECT_EQ(tau_verdict(0), "differs: 0.0 ± 1.0 deg: the stiff axis along n, 87.0 deg from the paper's");
 }
 
-// The jackknife section: a pointer to the script while OUT/jackknife/ is
-// absent, then the table jackknife_fits.py writes, each error with its ratio
-// to the stated one (0.0088 / 0.004 = 2.2).
-TEST(StudyReport, JackknifeErrorsAppearBesideTheStatedOnesOnceComputed) {
+// The jackknife section: what to set while the study has no jackknife stage
+// done, then the stage's table, each error with its ratio to the stated one
+// (0.0088 / 0.004 = 2.2); the drops and tau of 'Against the paper' then use
+// the jackknife errors.  G/E1 0.4 -> 0.2 with jackknife errors 0.0088 and
+// 0.0060: ratio 2 +- 2 hypot(0.0088 / 0.4, 0.0060 / 0.2) = 2 +- 0.0744 (the
+// stated 2.5 % errors give +- 0.0707); E2/E1 with 0.02 and 0.005: 2 +- 2
+// hypot(0.05, 0.025) = 2 +- 0.112.
+TEST(StudyReport, JackknifeErrorsAppearBesideTheStatedOnesAndServeTheVerdicts) {
   ScratchDir dir;
-  const StudyParameters p = tiny(dir.file("jk"), 0.5, "");
+  StudyParameters p = tiny(dir.file("jk"), 0.5, "");
+  p.fit_jackknife = true;
   fitted_study(p, 0.4, 2);
-  const auto report = [&] { return read_file(write_report(p, plan_study(p), StudyFolder(p.output_folder), "test")); };
+  const StudyPlan plan = plan_study(p);
+  const StudyFolder f(p.output_folder);
+  const auto report = [&] { return read_file(write_report(p, plan, f, "test")); };
   const std::string before = report();
-  EXPECT_NE(before.find("## Jackknife errors of the fits\n\nNot computed: `fit/study/scripts/jackknife_fits.py " +
-                        p.output_folder + "/fits/* --out " + p.output_folder + "/jackknife`"),
-            std::string::npos)
+  EXPECT_NE(before.find("## Jackknife errors of the fits\n\nNot computed: `fits/jackknife = true`"), std::string::npos)
       << before;
-  fs::create_directories(p.output_folder + "/jackknife");
-  write_file(p.output_folder + "/jackknife/jackknife.csv",
+  EXPECT_NE(before.find("ratio 2.000 ± 0.071 between alpha = 0 and 10 deg; last 0.2000 ± 0.0050 |"), std::string::npos)
+      << before;
+
+  const Stage* jackknife = nullptr;
+  for (const Stage& s : plan.stages)
+    if (s.kind == StageKind::jackknife) jackknife = &s;
+  ASSERT_NE(jackknife, nullptr);
+  fs::create_directories(f.path(*jackknife));
+  write_file(f.path(*jackknife) + "/jackknife.csv",
              "# kind: jackknife-fit-errors\n"
              "preparation,alpha_deg,sets,model,G_over_E1,G_over_E1_err,G_over_E1_jackknife_err,G_over_E1_ratio,"
              "E2_over_E1,E2_over_E1_err,E2_over_E1_jackknife_err,E2_over_E1_ratio,nu21,nu21_err,nu21_jackknife_err,"
              "nu21_ratio,tau_deg,tau_deg_err,tau_deg_jackknife_err,tau_deg_ratio\n"
-             "GG,0,12,spectral,0.4,0.004,0.0088,2.2,0.7,0.005,0.01,2,0.25,0.002,0.008,4,-1.5,0.27,1.3,4.81\n");
+             "GG,0,12,spectral,0.4,0.004,0.0088,2.2,0.4,0.01,0.02,2,0.25,0.002,0.008,4,90,1,1.3,1.3\n"
+             "GG,10,12,spectral,0.2,0.005,0.006,1.2,0.2,0.005,0.005,1,0.25,0.002,0.008,4,90,1,1.3,1.3\n");
+  f.mark_done(*jackknife);
   const std::string after = report();
-  EXPECT_NE(after.find("| GG | 0 | 12 | 0.4000 ± 0.0088 (2.2) | 0.700 ± 0.010 (2.0) | 0.2500 ± 0.0080 (4.0) | "
-                       "-1.5 ± 1.3 (4.8) |"),
+  EXPECT_NE(after.find("| GG | spectral | 0 | 12 | 0.4000 ± 0.0088 (2.2) | 0.400 ± 0.020 (2.0) | 0.2500 ± 0.0080 (4.0) | "
+                       "90.0 ± 1.3 (1.3) |"),
             std::string::npos)
       << after;
+  EXPECT_NE(after.find("(" + jackknife->folder + "/jackknife.csv)"), std::string::npos) << after;
   EXPECT_EQ(after.find("Not computed"), std::string::npos);
+  EXPECT_NE(after.find("ratio 2.000 ± 0.074 between alpha = 0 and 10 deg; last 0.2000 ± 0.0060 (jackknife errors)"),
+            std::string::npos)
+      << after;
+  EXPECT_NE(after.find("ratio 2.00 ± 0.11 between alpha = 0 and 10 deg; last 0.2000 ± 0.0050 (jackknife errors)"),
+            std::string::npos)
+      << after;
+  EXPECT_NE(after.find("90.0 ± 1.3 deg (jackknife error): the stiff axis along t"), std::string::npos) << after;
 }

@@ -160,4 +160,26 @@ end
   EXPECT_NE(fifth.find("again for their micro samples"), std::string::npos) << fifth;
   EXPECT_NE(fifth.find("again for their snapshots"), std::string::npos) << fifth;
   for (const auto& [path, text] : tables) EXPECT_EQ(read_file(path), text) << path;
+
+  // The jackknife, asked for now, is one more stage: it fits each ensemble
+  // without each packing in turn (3 sets of 2 each here) and the report
+  // shows its errors; the script is the only one given to this run.
+  fs::create_directories(dir.file("no-scripts/fit/study/scripts"));
+  fs::create_symlink(fs::path(GRANULAR_STUDY_PRESETS).parent_path() / "scripts" / "jackknife_fits.py",
+                     dir.file("no-scripts/fit/study/scripts/jackknife_fits.py"));
+  write_file(prm, read_file(prm) + "subsection fits\n  set jackknife = true\nend\n");
+  ASSERT_EQ(run(cmd + " > " + dir.file("run6.txt") + " 2>&1"), 0) << read_file(dir.file("run6.txt"));
+  const std::string sixth = read_file(dir.file("run6.txt"));
+  EXPECT_NE(sixth.find("1 stages run, 8 already done"), std::string::npos) << sixth;
+  std::string jackknife;
+  for (const auto& e : fs::directory_iterator(dir.file("out/jackknife"))) jackknife = e.path().string() + "/jackknife.csv";
+  const Table j = read_table(jackknife);
+  ASSERT_EQ(j.rows.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(j.number(i, "sets"), 3);
+    EXPECT_GT(j.number(i, "G_over_E1_jackknife_err"), 0);
+  }
+  const std::string with_jackknife = read_file(dir.file("out/report.md"));
+  EXPECT_NE(with_jackknife.find("| GG | spectral | 0 | 3 | "), std::string::npos) << with_jackknife;
+  EXPECT_NE(with_jackknife.find("(jackknife errors)"), std::string::npos) << with_jackknife;
 }

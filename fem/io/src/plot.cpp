@@ -26,8 +26,10 @@ std::string plot_script_path(const std::string& script_relative_path) {
   return std::string(GRANULAR_SOURCE_DIR) + "/" + script_relative_path;
 }
 
+std::string python_interpreter() { return GRANULAR_PYTHON; }
+
 bool run_plot_script(const std::string& script_relative_path, const std::vector<std::string>& args) {
-  std::string cmd = shell_quote(GRANULAR_PYTHON) + " " + shell_quote(plot_script_path(script_relative_path));
+  std::string cmd = shell_quote(python_interpreter()) + " " + shell_quote(plot_script_path(script_relative_path));
   for (const auto& a : args) cmd += " " + shell_quote(a);
   const int status = std::system(cmd.c_str());
   if (status != 0) {

@@ -3,7 +3,8 @@
 
 For every ensemble a fit stage of granular-study fitted, `dem-layer jackknife`
 writes the ensemble's profiles without each static packing in turn, and
-`orthofit --scan` fits every set with the stage's model and seed.  The
+`orthofit --scan` fits every set with the options of the stage's own command
+(model, seed and any other, less its inputs and outputs).  The
 jackknife error of a fitted number f over the n sets is
 sqrt((n - 1) / n * sum_k (f_k - mean f)^2): the spread of the moduli over
 packings, with whatever the fit's own covariance leaves out (the five theta
@@ -11,13 +12,17 @@ profiles of a study come from the same packings and positions, so their
 errors are correlated with each other; the fit treats them as independent).
 
     jackknife_fits.py FIT_STAGE [FIT_STAGE ...] --out DIR [--bin-dir DIR]
+                      [--dem-layer PATH] [--orthofit PATH]
 
 FIT_STAGE: a granular-study fit folder (scan.csv and input/ with the
 ensembles).  Writes DIR/<ensemble>/fits.csv (the fits of its sets; a rerun
 skips the ensembles that have one), DIR/jackknife.csv (per preparation and
 alpha: each parameter, its stated error, its jackknife error and their
-ratio) and DIR/jackknife.png.  The sets themselves are removed once fitted
-(`dem-layer jackknife` writes them again from the records).
+ratio) and DIR/jackknife.png.  An ensemble with fewer than two static
+packings has no jackknife and is left out, with a line saying so.  The sets
+themselves are removed once fitted (`dem-layer jackknife` writes them again
+from the records).  granular-study runs it as the stage 'jackknife' of each
+fit (fits/jackknife = true).
 """
 import argparse
 import csv
@@ -47,9 +52,35 @@ def read_table(path):
     return header, list(csv.DictReader(lines))
 
 
-def option_of(command, name, default):
-    words = shlex.split(command)
-    return words[words.index(name) + 1] if name in words[:-1] else default
+# orthofit's options that name its input and outputs, with a value or without.
+IO_OPTIONS = {"--scan": 1, "--table": 1, "--json": 1, "--plot": 1, "--profiles-out": 1, "--quiet": 0}
+
+
+def fit_options(command):
+    """The result-changing options of an orthofit command: all but its program, input and outputs."""
+    words, options, i = shlex.split(command)[1:], [], 0
+    while i < len(words):
+        name = words[i].split("=", 1)[0]
+        if name in IO_OPTIONS:
+            i += 1 + (IO_OPTIONS[name] if "=" not in words[i] else 0)
+            continue
+        options.append(words[i])
+        i += 1
+    return options
+
+
+def option_of(options, name, default):
+    return options[options.index(name) + 1] if name in options[:-1] else default
+
+
+def static_packings(ensemble):
+    """How many of the ensemble's realization records came to rest."""
+    folder, n = os.path.join(ensemble, "realizations"), 0
+    for name in os.listdir(folder) if os.path.isdir(folder) else []:
+        if name.startswith("r") and name.endswith(".txt") and ".tmp" not in name:
+            with open(os.path.join(folder, name)) as f:
+                n += any(line.strip() == "# status: static" for line in f)
+    return n
 
 
 def jackknife_error(values):
@@ -68,7 +99,7 @@ def run(args):
         sys.exit(f"jackknife_fits.py: '{args[0]}' failed (exit {done.returncode})")
 
 
-def fit_sets(ensemble, model, seed, out, tools):
+def fit_sets(ensemble, options, out, tools):
     """DIR/<ensemble>/fits.csv, made unless there already."""
     name = os.path.basename(os.path.normpath(ensemble))
     folder = os.path.join(out, name)
@@ -78,7 +109,7 @@ def fit_sets(ensemble, model, seed, out, tools):
     sets = os.path.join(folder, "sets")
     shutil.rmtree(sets, ignore_errors=True)
     run([tools["dem-layer"], "jackknife", ensemble, "--out", sets])
-    run([tools["orthofit"], "--scan", sets, "--model", model, "--seed", seed, "--table", table + ".tmp", "--quiet"])
+    run([tools["orthofit"], "--scan", sets] + options + ["--table", table + ".tmp", "--quiet"])
     os.replace(table + ".tmp", table)
     shutil.rmtree(sets)
     return table
@@ -89,20 +120,30 @@ def main():
     ap.add_argument("stages", nargs="+", metavar="FIT_STAGE")
     ap.add_argument("--out", required=True, help="output folder")
     ap.add_argument("--bin-dir", default="", help="folder of dem-layer and orthofit (default: the PATH)")
+    ap.add_argument("--dem-layer", default="", help="the dem-layer executable (default: in --bin-dir)")
+    ap.add_argument("--orthofit", default="", help="the orthofit executable (default: in --bin-dir)")
     a = ap.parse_args()
     tools = {t: os.path.join(a.bin_dir, t) if a.bin_dir else shutil.which(t) or t for t in ("dem-layer", "orthofit")}
+    tools["dem-layer"] = a.dem_layer or tools["dem-layer"]
+    tools["orthofit"] = a.orthofit or tools["orthofit"]
     os.makedirs(a.out, exist_ok=True)
     rows, versions, seeds = [], set(), set()
     for stage in a.stages:
         header, full = read_table(os.path.join(stage, "scan.csv"))
-        model = option_of(header.get("command", ""), "--model", "spectral+fem")
-        seed = header.get("seed", "1")
+        if "command" not in header:
+            sys.exit(f"jackknife_fits.py: {stage}/scan.csv names no command to fit the sets with")
+        options = fit_options(header["command"])
+        model = option_of(options, "--model", "spectral+fem")
+        seed = option_of(options, "--seed", header.get("seed", "1"))
         inputs = os.path.join(stage, "input")
         if not os.path.isdir(inputs):
             sys.exit(f"jackknife_fits.py: '{stage}' has no input/ folder of ensembles")
         for entry in sorted(os.listdir(inputs)):
             ensemble = os.path.join(inputs, entry)
-            set_header, sets = read_table(fit_sets(ensemble, model, seed, a.out, tools))
+            if static_packings(ensemble) < 2:
+                print(f"{entry}: fewer than two static packings, no jackknife", flush=True)
+                continue
+            set_header, sets = read_table(fit_sets(ensemble, options, a.out, tools))
             versions.add(set_header.get("version", "unknown"))
             seeds.add(seed)
             alpha, prep = sets[0]["alpha_deg"], sets[0]["preparation"]

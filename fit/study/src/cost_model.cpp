@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+
+namespace fs = std::filesystem;
 
 namespace granular::study {
 
@@ -21,6 +24,7 @@ double preparation_seconds(const std::string& prep, int grains) {
 
 double response_seconds(int grains) { return 0.057 * grains / 1000.0; }
 double reference_seconds(int grains) { return 0.035 * grains / 1000.0; }
+double coarse_graining_seconds(int grains) { return 0.0016 * grains / 1000.0; }
 
 // Responses of a packing: dem-layer keeps the positions at least h apart,
 // floor(L / h) = 6 of them at L / h = 6.85 (width_over_h 7 nominal).
@@ -41,6 +45,12 @@ ScanAngles critical_scan_angles(const StudyParameters& p) {
   if (p.critical_refine > 0 && coarse.size() > 1)
     n.refined = int(std::ceil((coarse[1] - coarse[0]) / p.critical_refine - 1e-6)) - 1;
   return n;
+}
+
+// One fit of an ensemble's theta profiles (the model's cost per angle at 3 theta).
+double fit_seconds(const std::string& model, const StudyParameters& p) {
+  const double per = model == "fem" ? 40 : model == "spectral" ? 0.5 : 2;
+  return per * double(p.theta.size()) / 3.0;
 }
 
 // The median: one packing that waited on a loaded machine (a record of 1473 s
@@ -126,10 +136,24 @@ Estimate CostModel::remaining(std::size_t i) const {
       e.seconds = program_overhead + std::ceil(double(left) / parallel_) * ensemble_packing(s);
       break;
     }
-    case StageKind::fit: {
-      const double per = s.model == "fem" ? 40 : s.model == "spectral" ? 0.5 : 2;
-      e.seconds = program_overhead + per * double(s.inputs.size()) * p_.theta.size() / 3.0;
+    case StageKind::fit:
+      e.seconds = program_overhead + fit_seconds(s.model, p_) * double(s.inputs.size());
       e.basis = "model";
+      break;
+    case StageKind::jackknife: {
+      // Per ensemble not yet fitted (n static packings, two at least): two
+      // program starts, n sets of n - 1 packings coarse-grained again, n fits.
+      e.seconds = program_overhead;
+      int sets = 0;
+      for (std::size_t i : plan_.stages[s.inputs.at(0)].inputs) {
+        const Stage& ens = plan_.stages[i];
+        const int n = int(folder_.static_realizations(ens).size());
+        if (n < 2 || file_exists(folder_.path(s) + "/" + fs::path(ens.folder).filename().string() + "/fits.csv")) continue;
+        sets += n;
+        e.seconds += 2 * program_overhead + n * (n - 1) * responses_per_packing(p_) * coarse_graining_seconds(p_.grains) +
+                     n * fit_seconds(s.model, p_);
+      }
+      e.basis = "model, " + std::to_string(sets) + " sets to fit";
       break;
     }
     case StageKind::micro:
@@ -137,7 +161,7 @@ Estimate CostModel::remaining(std::size_t i) const {
       e.basis = "model";
       break;
     case StageKind::modes: {
-      const int left = std::max(0, p_.modes_snapshots - folder_.finished_mode_snapshots(s));
+      const int left = std::max(0, p_.modes_snapshots - folder_.finished_parts(s));
       e.seconds = program_overhead + left * (0.5 + 2.9 * n * n * n) + again(s);
       e.basis = "model";
       break;

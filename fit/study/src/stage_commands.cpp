@@ -1,6 +1,7 @@
 #include "granular_study/stage_commands.hpp"
 
 #include "granular_io/atomic_file.hpp"
+#include "granular_io/plot.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -153,6 +154,19 @@ Invocation invocation_of(std::size_t i, const StudyPlan& plan, const StudyParame
           inv.note = "fits " + std::to_string(with_profiles) + " of " + std::to_string(s.inputs.size()) +
                      " angles (the others have no static layer)";
         }
+      }
+      break;
+    }
+    case StageKind::jackknife: {
+      const Stage& fit = plan.stages[s.inputs.at(0)];
+      inv.argv = {python_interpreter(), plot_script_path("fit/study/scripts/jackknife_fits.py"), folder.path(fit),
+                  "--out", dir, "--dem-layer", tools.dem_layer, "--orthofit", tools.orthofit};
+      if (!pending.empty()) {
+        inv.state = Invocation::State::waiting;
+        inv.note = "needs the fit " + fit.folder;
+      } else if (file_exists(folder.path(fit) + "/" + StudyFolder::no_input_file)) {
+        inv.state = Invocation::State::nothing_to_do;
+        inv.note = "the fit " + fit.folder + " had no static layer";
       }
       break;
     }

@@ -72,6 +72,7 @@ bool StudyFolder::outputs_exist(const Stage& s) const {
     case StageKind::fit: return file_exists(dir + "/scan.csv");
     case StageKind::micro: return file_exists(dir + "/micro_summary.csv");
     case StageKind::modes: return file_exists(dir + "/modes_summary.csv");
+    case StageKind::jackknife: return file_exists(dir + "/jackknife.csv");
   }
   return false;
 }
@@ -128,11 +129,12 @@ int StudyFolder::finished_preparations(const Stage& c) const {
   return int(files_in(path(c) + "/scan.csv.work", "a", ".txt").size());
 }
 
-int StudyFolder::finished_mode_snapshots(const Stage& m) const {
+int StudyFolder::finished_parts(const Stage& s) const {
+  const char* table = s.kind == StageKind::modes ? "summary.csv" : "fits.csv";
   int n = 0;
   std::error_code ec;
-  for (fs::directory_iterator it(path(m), ec), end; !ec && it != end; it.increment(ec))
-    if (it->is_directory() && file_exists((it->path() / "summary.csv").string())) ++n;
+  for (fs::directory_iterator it(path(s), ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_directory() && file_exists((it->path() / table).string())) ++n;
   return n;
 }
 

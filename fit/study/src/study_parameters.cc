@@ -108,6 +108,10 @@ void declare(ParameterHandler& prm, const StudyParameters& p) {
   prm.declare_entry("seed", std::to_string(p.fit_seed), Patterns::Integer(0), "Seed of the fits' global stage.");
   prm.declare_entry("extra options", p.fit_options, Patterns::Anything(),
                     "Options passed verbatim to orthofit, e.g. '--starts 8'.");
+  prm.declare_entry("jackknife", p.fit_jackknife ? "true" : "false", Patterns::Bool(),
+                    "Jackknife errors of every fit: each ensemble fitted again without each static packing in turn "
+                    "(fit/study/scripts/jackknife_fits.py; about 'realizations' times the fit's cost). The fit's "
+                    "stated errors take its theta profiles as independent; these do not.");
   prm.leave_subsection();
 
   prm.enter_subsection("micro");
@@ -282,6 +286,7 @@ StudyParameters read_parameters(const std::string& path, const std::string& over
   p.fit_models = split_list(prm.get("models"));
   p.fit_seed = static_cast<unsigned long>(prm.get_integer("seed"));
   p.fit_options = prm.get("extra options");
+  p.fit_jackknife = prm.get_bool("jackknife");
   prm.leave_subsection();
 
   prm.enter_subsection("micro");

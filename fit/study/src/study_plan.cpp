@@ -15,6 +15,7 @@ const char* kind_name(StageKind kind) {
     case StageKind::fit: return "fit";
     case StageKind::micro: return "micro";
     case StageKind::modes: return "modes";
+    case StageKind::jackknife: return "jackknife";
   }
   return "?";
 }
@@ -187,6 +188,18 @@ StudyPlan plan_study(const StudyParameters& p) {
         finish(s, plan, alpha_prefix(prep, s.alpha_deg), "modes");
         plan.stages.push_back(s);
       }
+    }
+  // The script reads the model, seed and options from the fit's own command,
+  // so the fit's folder (keyed by them and by its ensembles) is its key.
+  if (p.fits && p.fit_jackknife)
+    for (std::size_t f = 0, n = plan.stages.size(); f < n; ++f) {
+      if (plan.stages[f].kind != StageKind::fit) continue;
+      Stage s{StageKind::jackknife, plan.stages[f].preparation};
+      s.model = plan.stages[f].model;
+      s.key_args = {"jackknife_fits.py"};
+      s.inputs = {f};
+      finish(s, plan, s.preparation + "_" + s.model, "jackknife");
+      plan.stages.push_back(s);
     }
   return plan;
 }

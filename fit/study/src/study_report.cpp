@@ -78,6 +78,13 @@ struct Results {
   std::map<std::pair<std::string, double>, Table> modes;         // (preparation, alpha)
   std::map<std::pair<std::string, double>, std::string> modes_dir;
   std::map<std::pair<std::string, std::string>, std::string> fit_dir;  // (preparation, model)
+  std::map<std::pair<std::string, std::string>, Table> jackknife;      // (preparation, model)
+  std::map<std::pair<std::string, std::string>, std::string> jackknife_dir;
+  // The jackknife table of a fit, or nullptr.
+  const Table* jackknife_of(const std::pair<std::string, std::string>& fit) const {
+    const auto it = jackknife.find(fit);
+    return it == jackknife.end() ? nullptr : &it->second;
+  }
 };
 
 Results collect(const StudyPlan& plan, const StudyFolder& f) {
@@ -95,6 +102,10 @@ Results collect(const StudyPlan& plan, const StudyFolder& f) {
       case StageKind::modes:
         r.modes[{s.preparation, s.alpha_deg}] = read_table(dir + "/modes_summary.csv");
         r.modes_dir[{s.preparation, s.alpha_deg}] = dir;
+        break;
+      case StageKind::jackknife:
+        r.jackknife[{s.preparation, s.model}] = read_table(dir + "/jackknife.csv");
+        r.jackknife_dir[{s.preparation, s.model}] = dir;
         break;
       case StageKind::ensemble: break;
     }
@@ -138,17 +149,41 @@ std::vector<std::size_t> by_alpha(const Table& t) {
   return idx;
 }
 
-// value(first alpha) / value(last alpha) with its propagated error.
-MeanError drop_ratio(const Table& t, const std::string& column) {
-  MeanError m;
+// The error of a fitted number at row i of a fit table: its jackknife error
+// over packings when the fit's jackknife table has that alpha, else the
+// error the fit states.
+struct FitError {
+  double value = nan_value;
+  bool jackknife = false;
+};
+FitError error_of(const Table& fit, std::size_t i, const std::string& column, const Table* jackknife) {
+  if (jackknife)
+    for (std::size_t k = 0; k < jackknife->rows.size(); ++k)
+      if (jackknife->number(k, "alpha_deg") == fit.number(i, "alpha_deg")) {
+        const double e = jackknife->number(k, column + "_jackknife_err");
+        if (std::isfinite(e)) return {e, true};
+      }
+  return {fit.number(i, column + "_err"), false};
+}
+
+// value(first alpha) / value(last alpha) with its propagated error, from the
+// jackknife errors when both ends have one.
+struct Drop {
+  MeanError ratio;
+  bool jackknife = false;
+};
+Drop drop_ratio(const Table& t, const std::string& column, const Table* jackknife) {
+  Drop d;
   const auto idx = by_alpha(t);
-  if (idx.size() < 2) return m;
-  const double a = t.number(idx.front(), column), ea = t.number(idx.front(), column + "_err");
-  const double b = t.number(idx.back(), column), eb = t.number(idx.back(), column + "_err");
-  m.mean = a / b;
-  m.error = m.mean * std::hypot(ea / a, eb / b);
-  m.n = 2;
-  return m;
+  if (idx.size() < 2) return d;
+  FitError ea = error_of(t, idx.front(), column, jackknife), eb = error_of(t, idx.back(), column, jackknife);
+  d.jackknife = ea.jackknife && eb.jackknife;
+  if (!d.jackknife) ea = error_of(t, idx.front(), column, nullptr), eb = error_of(t, idx.back(), column, nullptr);
+  const double a = t.number(idx.front(), column), b = t.number(idx.back(), column);
+  d.ratio.mean = a / b;
+  d.ratio.error = d.ratio.mean * std::hypot(ea.value / a, eb.value / b);
+  d.ratio.n = 2;
+  return d;
 }
 
 // A study named in 'report/compare with', read from its folder: what sets it
@@ -290,18 +325,22 @@ std::vector<Comparison> compare_with_paper(const StudyParameters& p, const Study
       }
       const Table& t = it->second;
       const auto idx = by_alpha(t);
-      const MeanError ratio = drop_ratio(t, column);
-      const double last = t.number(idx.back(), column), last_err = t.number(idx.back(), std::string(column) + "_err");
+      const Drop drop = drop_ratio(t, column, r.jackknife_of(it->first));
+      const MeanError& ratio = drop.ratio;
+      const double last = t.number(idx.back(), column);
+      const double last_err = error_of(t, idx.back(), column, drop.jackknife ? r.jackknife_of(it->first) : nullptr).value;
       const bool finite = last > 3 * (std::isfinite(last_err) ? last_err : 0) && last > 0;
       c.measured = "ratio " + with_error(ratio.mean, ratio.error) + " between alpha = " +
                    format_double(t.number(idx.front(), "alpha_deg")) + " and " +
-                   format_double(t.number(idx.back(), "alpha_deg")) + " deg; last " + with_error(last, last_err);
+                   format_double(t.number(idx.back(), "alpha_deg")) + " deg; last " + with_error(last, last_err) +
+                   (drop.jackknife ? " (jackknife errors)" : "");
       bool agrees = finite;
       if (std::string(prep) == "GG") {
         agrees = agrees && ratio.mean >= 1.5 && ratio.mean <= 2.5;
       } else {
         const auto gg_fit = r.fits.find({"GG", model});
-        const MeanError gg_ratio = gg_fit == r.fits.end() ? MeanError{} : drop_ratio(gg_fit->second, column);
+        const MeanError gg_ratio =
+            gg_fit == r.fits.end() ? MeanError{} : drop_ratio(gg_fit->second, column, nullptr).ratio;
         agrees = agrees && ratio.mean > 1 && (!std::isfinite(gg_ratio.mean) || ratio.mean < gg_ratio.mean);
       }
       c.verdict = verdict(true, agrees);
@@ -321,12 +360,13 @@ std::vector<Comparison> compare_with_paper(const StudyParameters& p, const Study
       const std::size_t i = by_alpha(t).front();
       if (std::abs(t.number(i, "alpha_deg")) < 0.5) {
         have = true;
-        const double tau = t.number(i, "tau_deg"), err = t.number(i, "tau_deg_err");
+        const FitError err = error_of(t, i, "tau_deg", r.jackknife_of(it->first));
+        const double tau = t.number(i, "tau_deg");
         const double off = axis_distance_deg(tau, 93);
-        c.measured = with_error(tau, err) + " deg: the stiff axis " +
-                     (axis_distance_deg(tau, 0) < 45 ? "along n" : "along t") + ", " +
+        c.measured = with_error(tau, err.value) + " deg" + (err.jackknife ? " (jackknife error)" : "") +
+                     ": the stiff axis " + (axis_distance_deg(tau, 0) < 45 ? "along n" : "along t") + ", " +
                      fixed(off, 1) + " deg from the paper's";
-        c.verdict = verdict(true, off <= 3 + 2 * (std::isfinite(err) ? err : 0));
+        c.verdict = verdict(true, off <= 3 + 2 * (std::isfinite(err.value) ? err.value : 0));
       }
     }
     if (!have) c.measured = "n/a", c.verdict = verdict(false, false);
@@ -378,33 +418,39 @@ std::vector<Comparison> compare_with_paper(const StudyParameters& p, const Study
 
 namespace {
 
-// The jackknife errors of the fits (fit/study/scripts/jackknife_fits.py writes
-// OUT/jackknife/), beside the errors the fit states; how to make them when absent.
-void write_jackknife_section(std::ostream& o, const std::string& root) {
+// The jackknife errors of the fits (the jackknife stages, one per fit),
+// beside the errors the fit states; how to make them when absent.
+void write_jackknife_section(std::ostream& o, const Results& r, const std::string& root) {
   o << "## Jackknife errors of the fits\n\n";
-  const std::string csv = root + "/jackknife/jackknife.csv";
-  if (!file_exists(csv)) {
-    o << "Not computed: `fit/study/scripts/jackknife_fits.py " << root << "/fits/* --out " << root
-      << "/jackknife` fits the ensembles without each packing in turn.\n\n";
+  if (r.jackknife.empty()) {
+    o << "Not computed: `fits/jackknife = true` fits each ensemble again without each packing in turn "
+         "(fit/study/scripts/jackknife_fits.py).\n\n";
     return;
   }
-  const Table t = read_table(csv);
-  o << "The fit of each ensemble without each packing in turn ([jackknife/jackknife.csv](jackknife/jackknife.csv)): "
-       "the value and its jackknife error over packings, and in parentheses the ratio of that error to the one "
-       "the fit states (in the tables above: the five theta profiles, made by the same packings and positions, "
-       "taken as independent).\n\n"
-    << "| preparation | alpha (deg) | sets | G/E1 | E2/E1 | nu21 | tau (deg) |\n|---|---|---|---|---|---|---|\n";
-  for (std::size_t i = 0; i < t.rows.size(); ++i) {
-    o << "| " << t.rows[i].at("preparation") << " | " << format_double(t.number(i, "alpha_deg")) << " | "
-      << format_double(t.number(i, "sets"));
-    for (const std::string key : {"G_over_E1", "E2_over_E1", "nu21", "tau_deg"})
-      o << " | " << with_error(t.number(i, key), t.number(i, key + "_jackknife_err")) << " ("
-        << fixed(t.number(i, key + "_ratio"), 1) << ")";
-    o << " |\n";
-  }
-  o << "\n";
-  if (file_exists(root + "/jackknife/jackknife.png"))
-    o << "![Jackknife error over stated error of each fitted number versus alpha.](jackknife/jackknife.png)\n\n";
+  o << "The fit of each ensemble without each packing in turn: the value and its jackknife error over packings, "
+       "and in parentheses the ratio of that error to the one the fit states (in the tables above: the five theta "
+       "profiles, made by the same packings and positions, taken as independent). The drops in 'Against the "
+       "paper' use these errors.\n\n"
+    << "| preparation | model | alpha (deg) | sets | G/E1 | E2/E1 | nu21 | tau (deg) |\n|---|---|---|---|---|---|---|---|\n";
+  const auto relative = [&](const std::string& dir) { return dir.substr(root.size() + 1); };
+  for (const auto& [key, t] : r.jackknife)
+    for (std::size_t i = 0; i < t.rows.size(); ++i) {
+      o << "| " << key.first << " | " << key.second << " | " << format_double(t.number(i, "alpha_deg")) << " | "
+        << format_double(t.number(i, "sets"));
+      for (const std::string column : {"G_over_E1", "E2_over_E1", "nu21", "tau_deg"})
+        o << " | " << with_error(t.number(i, column), t.number(i, column + "_jackknife_err")) << " ("
+          << fixed(t.number(i, column + "_ratio"), 1) << ")";
+      o << " |\n";
+    }
+  o << "\nTables: ";
+  for (const auto& [key, dir] : r.jackknife_dir)
+    o << (key == r.jackknife_dir.begin()->first ? "" : ", ") << "[" << relative(dir) << "/jackknife.csv](" << relative(dir)
+      << "/jackknife.csv)";
+  o << ".\n\n";
+  for (const auto& [key, dir] : r.jackknife_dir)
+    if (file_exists(dir + "/jackknife.png"))
+      o << "![Jackknife error over stated error of each fitted number versus alpha, " << key.first << ", "
+        << key.second << ".](" << relative(dir) << "/jackknife.png)\n\n";
 }
 
 }  // namespace
@@ -516,7 +562,7 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
           << " | " << format_double(t.number(i, "n_points")) << " |\n";
       o << "\n";
     }
-    if (!r.fits.empty()) write_jackknife_section(o, root);
+    if (!r.fits.empty()) write_jackknife_section(o, r, root);
     if (!r.micro.empty()) {
       o << "## Microstructure (bulk, mean ± standard error over packings)\n\n"
         << "| preparation | alpha (deg) | packings | phi | Z | Z* | rattlers | mobilisation | lobes (deg) |\n"
@@ -544,7 +590,7 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
       o << "## Beyond the paper: other frictions, contact laws and sizes\n\n"
         << "The fitted moduli of the studies named in `report/compare with` (each with its own first fit model), "
            "beside this study's. The drop is the value at the smallest alpha over the value at the largest, "
-           "with its propagated standard error.\n\n"
+           "with its propagated standard error (from the jackknife errors where a study has them).\n\n"
         << "| study | preparation | alpha_c (deg) | alpha (deg) | G/E1 at the smallest alpha | G/E1 drop | "
            "E2/E1 at the smallest alpha | E2/E1 drop | tau at the smallest alpha (deg) |\n"
         << "|---|---|---|---|---|---|---|---|---|\n";
@@ -554,7 +600,8 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
           const auto idx = by_alpha(t);
           const std::size_t a = idx.front();
           const auto crit = res.critical.find(key.first);
-          const MeanError g = drop_ratio(t, "G_over_E1"), e2 = drop_ratio(t, "E2_over_E1");
+          const MeanError g = drop_ratio(t, "G_over_E1", res.jackknife_of(key)).ratio;
+          const MeanError e2 = drop_ratio(t, "E2_over_E1", res.jackknife_of(key)).ratio;
           o << "| " << label << " | " << key.first << " | "
             << fixed(crit == res.critical.end() ? nan_value : alpha_c_of(crit->second), 2) << " | "
             << format_double(t.number(a, "alpha_deg")) << " to " << format_double(t.number(idx.back(), "alpha_deg"))

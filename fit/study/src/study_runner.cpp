@@ -39,15 +39,17 @@ std::string progress_of(const Stage& s, const StudyParameters& p, const StudyFol
   }
   if (s.kind == StageKind::critical && f.finished_preparations(s) > 0)
     return std::to_string(f.finished_preparations(s)) + " preparations";
-  if (s.kind == StageKind::modes && f.finished_mode_snapshots(s) > 0)
-    return std::to_string(f.finished_mode_snapshots(s)) + "/" + std::to_string(p.modes_snapshots) + " snapshots";
+  if (s.kind == StageKind::modes && f.finished_parts(s) > 0)
+    return std::to_string(f.finished_parts(s)) + "/" + std::to_string(p.modes_snapshots) + " snapshots";
+  if (s.kind == StageKind::jackknife && f.finished_parts(s) > 0)
+    return std::to_string(f.finished_parts(s)) + " ensembles fitted";
   return "to do";
 }
 
 std::string stage_label(const Stage& s) {
   std::ostringstream l;
   l << kind_name(s.kind) << " " << s.preparation;
-  if (s.kind == StageKind::fit) l << " " << s.model;
+  if (s.kind == StageKind::fit || s.kind == StageKind::jackknife) l << " " << s.model;
   if (s.kind == StageKind::ensemble || s.kind == StageKind::micro || s.kind == StageKind::modes)
     l << " alpha " << s.alpha_deg;
   return l.str();

@@ -16,4 +16,7 @@ bool run_plot_script(const std::string& script_relative_path, const std::vector<
 // Absolute path of a script shipped with the sources.
 std::string plot_script_path(const std::string& script_relative_path);
 
+// The python3 the build found, for the shipped scripts that compute (jackknife_fits.py).
+std::string python_interpreter();
+
 }  // namespace granular

@@ -12,6 +12,11 @@
 //   MD response   0.035 n s per packing (the unloaded reference) + 0.057 n s
 //                 each (theta x min(positions, 6) per packing)
 //   fit           per angle: spectral 0.5 s, spectral+fem 2 s, fem 40 s
+//                 (at 3 theta, in proportion to their number); a jackknife
+//                 one fit per static packing of each angle (two at least)
+//                 and the n (n - 1) responses of its n sets of n - 1
+//                 packings coarse-grained again, 0.0016 n s each (23 s for
+//                 12 packings x 30 responses at 3600 grains, measured)
 //   micro         0.02 n s per snapshot; modes 0.5 + 2.9 n^3 s per snapshot
 //   every program start with its figure: 3 s
 #pragma once

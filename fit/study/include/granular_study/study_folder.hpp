@@ -46,8 +46,8 @@ public:
 
   // Critical scans: finished preparations of an interrupted scan.
   int finished_preparations(const Stage& critical) const;
-  // Modes: snapshots already analysed.
-  int finished_mode_snapshots(const Stage& modes) const;
+  // Modes: snapshots already analysed; jackknife: ensembles already fitted.
+  int finished_parts(const Stage& s) const;
 
   // The file that marks a stage whose inputs had nothing to analyse (an
   // ensemble where every layer flowed), instead of its outputs.

@@ -48,6 +48,7 @@ struct StudyParameters {
   std::vector<std::string> fit_models{"spectral+fem"};
   unsigned long fit_seed = 1;
   std::string fit_options;  // verbatim to orthofit
+  bool fit_jackknife = false;  // a jackknife stage per fit (fit/study/scripts/jackknife_fits.py)
 
   // subsection micro
   bool micro = true;

@@ -19,7 +19,7 @@
 
 namespace granular::study {
 
-enum class StageKind { critical, ensemble, fit, micro, modes };
+enum class StageKind { critical, ensemble, fit, micro, modes, jackknife };
 const char* kind_name(StageKind kind);
 
 struct Stage {
@@ -29,7 +29,7 @@ struct Stage {
   double alpha_deg = 0;              // ensemble, micro, modes
   std::string model;                 // fit
   std::vector<std::string> key_args; // program, subcommand and result-changing options
-  std::vector<std::size_t> inputs;   // the ensemble stages it reads (fit, micro, modes)
+  std::vector<std::size_t> inputs;   // the stages it reads: ensembles (fit, micro, modes), a fit (jackknife)
   std::string key_note;              // a result-changing choice that is not an argument
   std::string key;                   // canonical text: kind, key_args, input folders (and their extents)
   std::vector<std::string> extent_args;  // ensemble: "--realizations N", in the command, not in the folder name
@@ -45,7 +45,8 @@ struct StudyPlan {
   std::size_t ensemble_of(const std::string& preparation, double alpha_deg) const;
 };
 
-// Every stage of p in run order: critical scans, ensembles, fits, micro, modes.
+// Every stage of p in run order: critical scans, ensembles, fits, micro, modes,
+// then the jackknife of each fit (the costliest analysis, and optional).
 // Micro and modes read what the ensembles derive from their packings (micro
 // samples, snapshots), fits their profiles, so
 // those ensembles are planned even when the 'ensembles' stage is disabled
