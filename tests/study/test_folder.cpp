@@ -174,4 +174,13 @@ TEST(StudyFolder, AJackknifeCostsOneFitPerStaticPackingOfEachAngle) {
   write_file(fitted + "/fits.csv", "alpha_deg\n0\n");
   EXPECT_NEAR(CostModel(plan, p, f).remaining(j).seconds, 3, 1e-9);
   EXPECT_EQ(f.finished_parts(plan.stages[j]), 1);
+  // Ensembles still growing to 6: each counted at 6 static packings (the
+  // fitted one's table is of 4 and is redone: the jackknife's folder changes).
+  p.realizations = 6;
+  const StudyPlan grown = plan_study(p);
+  std::size_t g = 0;
+  for (std::size_t i = 0; i < grown.stages.size(); ++i)
+    if (grown.stages[i].kind == StageKind::jackknife) g = i;
+  EXPECT_NEAR(CostModel(grown, p, f).remaining(g).seconds, 3 + 2 * (2 * 3 + 6 * 5 * 8 * 0.0016 * 0.2 + 6 * 0.5 * 2 / 3.0),
+              1e-9);
 }

@@ -147,7 +147,9 @@ Estimate CostModel::remaining(std::size_t i) const {
       int sets = 0;
       for (std::size_t i : plan_.stages[s.inputs.at(0)].inputs) {
         const Stage& ens = plan_.stages[i];
-        const int n = int(folder_.static_realizations(ens).size());
+        // An ensemble still growing: all its realizations, as if static.
+        const int n = folder_.finished_records(ens) < p_.realizations ? p_.realizations
+                                                                      : int(folder_.static_realizations(ens).size());
         if (n < 2 || file_exists(folder_.path(s) + "/" + fs::path(ens.folder).filename().string() + "/fits.csv")) continue;
         sets += n;
         e.seconds += 2 * program_overhead + n * (n - 1) * responses_per_packing(p_) * coarse_graining_seconds(p_.grains) +

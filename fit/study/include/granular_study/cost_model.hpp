@@ -16,7 +16,8 @@
 //                 one fit per static packing of each angle (two at least)
 //                 and the n (n - 1) responses of its n sets of n - 1
 //                 packings coarse-grained again, 0.0016 n s each (23 s for
-//                 12 packings x 30 responses at 3600 grains, measured)
+//                 12 packings x 30 responses at 3600 grains, measured;
+//                 an ensemble still growing counts all its realizations)
 //   micro         0.02 n s per snapshot; modes 0.5 + 2.9 n^3 s per snapshot
 //   every program start with its figure: 3 s
 #pragma once
