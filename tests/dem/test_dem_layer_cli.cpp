@@ -244,13 +244,31 @@ TEST_F(DemLayerCli, JackknifeSetsLeaveOnePackingOutEach) {
   ASSERT_EQ(dem_layer(ensemble + " --realizations 2 --out jk_two").status, 0);
   const Outcome r = dem_layer("jackknife jk_ens --out jk");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("3 jackknife sets of 2 packings"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("3 jackknife sets of 3 static packings, each leaving out one"), std::string::npos) << r.out;
   for (int k = 0; k < 3; ++k) {
     const Profile set = read_profile(path("jk/without_r00000" + std::to_string(k) + "/") + profile_file_name(30));
     EXPECT_EQ(set.header.number("n_realizations"), 2);
     EXPECT_EQ(set.header.number("jackknife_left_out"), k);
+    EXPECT_EQ(set.header.number("jackknife_sets"), 3);
     EXPECT_EQ(set.header.get("seed"), "7");
   }
+  // Groups: 3 packings in 2 groups, {0, 1} and {2} (group of i: floor(i G / n)); the set without
+  // the second is the 2-packing ensemble.  As many groups as packings: delete-one.
+  const Outcome grouped = dem_layer("jackknife jk_ens --groups 2 --out jkg");
+  ASSERT_EQ(grouped.status, 0) << grouped.err;
+  EXPECT_NE(grouped.out.find("2 jackknife sets of 3 static packings, each leaving out a group of 1.5 on average"),
+            std::string::npos)
+      << grouped.out;
+  const Profile without_first = read_profile(path("jkg/without_g000/") + profile_file_name(0));
+  EXPECT_EQ(without_first.header.get("jackknife_left_out"), "0 1");
+  EXPECT_EQ(without_first.header.number("n_realizations"), 1);
+  const Profile without_second = read_profile(path("jkg/without_g001/") + profile_file_name(0));
+  EXPECT_EQ(without_second.header.get("jackknife_left_out"), "2");
+  EXPECT_EQ(without_second.sigma_nn, read_profile(path("jk_two/") + profile_file_name(0)).sigma_nn);
+  ASSERT_EQ(dem_layer("jackknife jk_ens --groups 3 --out jk3").status, 0);
+  EXPECT_EQ(read_profile(path("jk3/without_r000001/") + profile_file_name(30)).sigma_nn,
+            read_profile(path("jk/without_r000001/") + profile_file_name(30)).sigma_nn);
+  expect_refused("jackknife jk_ens --groups -1 --out jk4", 2, {"--groups"});
   for (double theta : {0.0, 30.0}) {
     const Profile set = read_profile(path("jk/without_r000002/") + profile_file_name(theta));
     const Profile two = read_profile(path("jk_two/") + profile_file_name(theta));

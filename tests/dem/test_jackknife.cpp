@@ -1,7 +1,10 @@
-// The delete-one jackknife over packings (dem_response/jackknife.hpp): for
-// the mean profile the jackknife standard error is the standard error over
+// The jackknife over packings (dem_response/jackknife.hpp): for the mean
+// profile the delete-one jackknife standard error is the standard error over
 // packings exactly (s / sqrt(n): a textbook identity of the sample mean), so
-// the sets must reproduce the ensemble's own error bars at every grid point.
+// the sets must reproduce the ensemble's own error bars at every grid point;
+// with G equal groups of m packings it is the standard error of the G group
+// means (set g's mean is (n xbar - m ybar_g) / (n - m), so
+// (G - 1) / G sum (theta_g - mean)^2 = sum (ybar_g - xbar)^2 / (G (G - 1))).
 #include "dem_response/jackknife.hpp"
 
 #include <gtest/gtest.h>
@@ -68,7 +71,7 @@ TEST(Jackknife, ErrorOfTheMeanProfileIsItsStandardErrorOverPackings) {
   const std::vector<Profile> full = ensemble_profiles(recs, setup(), Header{});
   const auto sets = jackknife_sets(recs, setup(), Header{});
   ASSERT_EQ(sets.size(), 6u);
-  EXPECT_EQ(sets[3].left_out, 4);  // record 3 flowed: no set leaves it out
+  EXPECT_EQ(sets[3].left_out, std::vector<int>{4});  // record 3 flowed: no set leaves it out
   EXPECT_EQ(sets[3].profiles.at(0).header.get("jackknife_left_out"), "4");
   EXPECT_EQ(sets[0].profiles.at(1).header.number("n_realizations"), 5);
   double largest = 0;
@@ -81,6 +84,48 @@ TEST(Jackknife, ErrorOfTheMeanProfileIsItsStandardErrorOverPackings) {
       largest = std::max(largest, full[theta].sigma_nn_err[i]);
     }
   EXPECT_GT(largest, 1e-3);  // the identity is not 0 = 0
+}
+
+TEST(Jackknife, GroupedErrorOfTheMeanProfileIsTheStandardErrorOfTheGroupMeans) {
+  const auto recs = records(7, 3);  // static 0, 1, 2, 4, 5, 6: groups {0, 1}, {2, 4}, {5, 6}
+  const std::vector<Profile> full = ensemble_profiles(recs, setup(), Header{});
+  const auto sets = jackknife_sets(recs, setup(), Header{}, 3);
+  ASSERT_EQ(sets.size(), 3u);
+  EXPECT_EQ(sets[1].left_out, (std::vector<int>{2, 4}));
+  EXPECT_EQ(sets[1].profiles.at(0).header.get("jackknife_left_out"), "2 4");
+  EXPECT_EQ(sets[1].profiles.at(0).header.number("jackknife_sets"), 3);
+  EXPECT_EQ(sets[1].profiles.at(0).header.number("n_realizations"), 4);
+  const auto group = [&](std::initializer_list<int> members) {
+    std::vector<RealizationRecord> g;
+    for (int r : members) g.push_back(recs[std::size_t(r)]);
+    return ensemble_profiles(g, setup(), Header{});
+  };
+  const std::vector<std::vector<Profile>> means{group({0, 1}), group({2, 4}), group({5, 6})};
+  double largest = 0;
+  for (std::size_t theta = 0; theta < 2; ++theta)
+    for (std::size_t i = 0; i < full[theta].size(); ++i) {
+      std::vector<double> nn;
+      double ss = 0;
+      for (std::size_t g = 0; g < 3; ++g) {
+        nn.push_back(sets[g].profiles[theta].sigma_nn[i]);
+        const double d = means[g][theta].sigma_nn[i] - full[theta].sigma_nn[i];
+        ss += d * d;
+      }
+      const double expected = std::sqrt(ss / (3 * 2));
+      EXPECT_NEAR(jackknife_error(nn), expected, 1e-12);
+      largest = std::max(largest, expected);
+    }
+  EXPECT_GT(largest, 1e-3);
+  // As many groups as static packings, or more: delete-one.
+  const auto many = jackknife_sets(recs, setup(), Header{}, 6);
+  const auto one = jackknife_sets(recs, setup(), Header{});
+  ASSERT_EQ(many.size(), 6u);
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_EQ(many[k].left_out, one[k].left_out);
+    EXPECT_EQ(many[k].profiles[0].sigma_nn, one[k].profiles[0].sigma_nn);
+  }
+  EXPECT_EQ(jackknife_sets(recs, setup(), Header{}, 50).size(), 6u);
+  EXPECT_THROW(jackknife_sets(recs, setup(), Header{}, -1), std::invalid_argument);
 }
 
 TEST(Jackknife, ErrorFormulaAndTooFewPackings) {

@@ -183,4 +183,9 @@ TEST(StudyFolder, AJackknifeCostsOneFitPerStaticPackingOfEachAngle) {
     if (grown.stages[i].kind == StageKind::jackknife) g = i;
   EXPECT_NEAR(CostModel(grown, p, f).remaining(g).seconds, 3 + 2 * (2 * 3 + 6 * 5 * 8 * 0.0016 * 0.2 + 6 * 0.5 * 2 / 3.0),
               1e-9);
+  // 4 groups of the 6: 4 fits each, and 4 x 6 - 6 = 18 packings coarse-grained again.
+  p.fit_jackknife_groups = 4;
+  const StudyPlan groups = plan_study(p);
+  EXPECT_NEAR(CostModel(groups, p, f).remaining(g).seconds, 3 + 2 * (2 * 3 + 18 * 8 * 0.0016 * 0.2 + 4 * 0.5 * 2 / 3.0),
+              1e-9);
 }

@@ -6,7 +6,7 @@ of the three fits of its sets (recomputed here), their ratio, a header with
 command, version and seed; an ensemble of one static packing left out; a
 rerun fits nothing again; a folder that is not a fit stage is refused in one
 line; the sets are fitted with the fit's own options less its inputs and
-outputs.
+outputs; --groups 2 gives two sets and the error over them.
 usage: test_jackknife_fits.py SCRIPT DEM_LAYER ORTHOFIT"""
 import importlib.util
 import math
@@ -82,9 +82,29 @@ def main():
                              capture_output=True, text=True)
         check(bad.returncode != 0 and len(bad.stderr.strip().splitlines()) == 1 and "scan.csv" in bad.stderr,
               "a folder that is not a fit stage: one line naming scan.csv, got " + repr(bad.stderr))
+        grouped(script, tools, stage, d, table)
+    options_check(module)
+    print("ok")
+
+
+def grouped(script, tools, stage, d, table):
+    """--groups 2 on the 3 packings: 2 sets ({0, 1} left out, {2} left out), the error over 2 sets."""
+    out = os.path.join(d, "jackknife_groups")
+    subprocess.run([sys.executable, script, stage, "--out", out, "--groups", "2", "--bin-dir", tools], check=True,
+                   stdout=subprocess.DEVNULL)
+    _, rows = table(os.path.join(out, "jackknife.csv"))
+    _, sets = table(os.path.join(out, "RL_alpha5", "fits.csv"))
+    check(rows[0]["sets"] == "2" and len(sets) == 2, "two sets of groups")
+    values = [float(s["G_over_E1"]) for s in sets]
+    jack = math.sqrt(1 / 2 * sum((v - sum(values) / 2) ** 2 for v in values))
+    check(abs(float(rows[0]["G_over_E1_jackknife_err"]) - jack) <= 1e-5 * jack, "the error over the two groups")
+    bad = subprocess.run([sys.executable, script, stage, "--out", out, "--groups", "-1"], capture_output=True, text=True)
+    check(bad.returncode != 0 and "--groups" in bad.stderr, "a negative group count refused")
+
+
+def options_check(module):
     check(module.fit_options("orthofit --scan in --model fem --table=t.csv --seed 3 --quiet --starts 2 --plot p.png")
           == ["--model", "fem", "--seed", "3", "--starts", "2"], "the fit's options, less input and outputs")
-    print("ok")
 
 
 if __name__ == "__main__":

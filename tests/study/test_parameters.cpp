@@ -55,6 +55,8 @@ TEST(StudyParameters, PrintedParametersReadBackToTheSameValues) {
   p.modes = false;
   p.critical_alpha = "12:22:1";
   p.critical_refine = 0.25;
+  p.fit_jackknife = true;
+  p.fit_jackknife_groups = 12;
   std::ostringstream text;
   write_parameters(text, p);
   ScratchDir dir;
@@ -70,6 +72,8 @@ TEST(StudyParameters, PrintedParametersReadBackToTheSameValues) {
   EXPECT_FALSE(q.modes);
   EXPECT_EQ(q.critical_alpha, "12:22:1");
   EXPECT_EQ(q.critical_refine, 0.25);
+  EXPECT_TRUE(q.fit_jackknife);
+  EXPECT_EQ(q.fit_jackknife_groups, 12);
   // Documented: every entry has its comment.
   EXPECT_NE(text.str().find("# Coulomb friction coefficient."), std::string::npos);
 }
@@ -109,6 +113,8 @@ TEST(StudyParameters, BadValuesAreRefusedInOneLineNamingTheParameter) {
   check("subsection critical angle\n  set alpha = 17\n  set search = bisection\nend\n", "critical angle/search");
   check("subsection critical angle\n  set search = binary\nend\n", "search");
   check("subsection fits\n  set models = magic\nend\n", "models");
+  check("subsection fits\n  set jackknife groups = -2\nend\n", "jackknife groups");
+  check("subsection fits\n  set jackknife = maybe\nend\n", "jackknife");
   check("subsection execution\n  set threads = -1\nend\n", "threads");
   check("set no such thing = 1\n", "no such thing");
   check("subsection DEM\n  set preparations = RL\nend\nsubsection ensembles\n  set alpha RL =\nend\n",

@@ -215,6 +215,16 @@ TEST(StudyPlan, AJackknifePerFitFollowsItsFit) {
   }
   EXPECT_EQ(jackknife_folders(threaded), base);
   EXPECT_TRUE(jackknife_folders(unfitted).empty());
+  // Groups: the jackknife's folder changes, and only it.
+  StudyParameters groups = p;
+  groups.fit_jackknife_groups = 12;
+  const StudyPlan grouped = plan_study(groups);
+  for (std::size_t i = 0; i < plan.stages.size(); ++i) {
+    EXPECT_EQ(grouped.stages[i].folder != plan.stages[i].folder, plan.stages[i].kind == StageKind::jackknife);
+    if (plan.stages[i].kind == StageKind::jackknife) {
+      EXPECT_EQ(grouped.stages[i].key_args, (std::vector<std::string>{"jackknife_fits.py", "--groups", "12"}));
+    }
+  }
 }
 
 TEST(StudyPlan, OptionsSplitLikeAShell) {

@@ -11,14 +11,16 @@ packings, with whatever the fit's own covariance leaves out (the five theta
 profiles of a study come from the same packings and positions, so their
 errors are correlated with each other; the fit treats them as independent).
 
-    jackknife_fits.py FIT_STAGE [FIT_STAGE ...] --out DIR [--bin-dir DIR]
+    jackknife_fits.py FIT_STAGE [FIT_STAGE ...] --out DIR [--groups G] [--bin-dir DIR]
                       [--dem-layer PATH] [--orthofit PATH]
 
 FIT_STAGE: a granular-study fit folder (scan.csv and input/ with the
 ensembles).  Writes DIR/<ensemble>/fits.csv (the fits of its sets; a rerun
 skips the ensembles that have one), DIR/jackknife.csv (per preparation and
 alpha: each parameter, its stated error, its jackknife error and their
-ratio) and DIR/jackknife.png.  An ensemble with fewer than two static
+ratio) and DIR/jackknife.png.  --groups G leaves out G groups of packings in
+turn instead of each packing (`dem-layer jackknife --groups`: G fits per
+ensemble, not n; the same as delete-one when G >= n).  An ensemble with fewer than two static
 packings has no jackknife and is left out, with a line saying so.  The sets
 themselves are removed once fitted (`dem-layer jackknife` writes them again
 from the records).  granular-study runs it as the stage 'jackknife' of each
@@ -99,7 +101,7 @@ def run(args):
         sys.exit(f"jackknife_fits.py: '{args[0]}' failed (exit {done.returncode})")
 
 
-def fit_sets(ensemble, options, out, tools):
+def fit_sets(ensemble, options, groups, out, tools):
     """DIR/<ensemble>/fits.csv, made unless there already."""
     name = os.path.basename(os.path.normpath(ensemble))
     folder = os.path.join(out, name)
@@ -108,7 +110,7 @@ def fit_sets(ensemble, options, out, tools):
         return table
     sets = os.path.join(folder, "sets")
     shutil.rmtree(sets, ignore_errors=True)
-    run([tools["dem-layer"], "jackknife", ensemble, "--out", sets])
+    run([tools["dem-layer"], "jackknife", ensemble, "--out", sets] + (["--groups", str(groups)] if groups else []))
     run([tools["orthofit"], "--scan", sets] + options + ["--table", table + ".tmp", "--quiet"])
     os.replace(table + ".tmp", table)
     shutil.rmtree(sets)
@@ -119,10 +121,13 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("stages", nargs="+", metavar="FIT_STAGE")
     ap.add_argument("--out", required=True, help="output folder")
+    ap.add_argument("--groups", type=int, default=0, help="groups of packings left out in turn (default 0: each packing)")
     ap.add_argument("--bin-dir", default="", help="folder of dem-layer and orthofit (default: the PATH)")
     ap.add_argument("--dem-layer", default="", help="the dem-layer executable (default: in --bin-dir)")
     ap.add_argument("--orthofit", default="", help="the orthofit executable (default: in --bin-dir)")
     a = ap.parse_args()
+    if a.groups < 0:
+        sys.exit(f"jackknife_fits.py: --groups must be >= 0, not {a.groups}")
     tools = {t: os.path.join(a.bin_dir, t) if a.bin_dir else shutil.which(t) or t for t in ("dem-layer", "orthofit")}
     tools["dem-layer"] = a.dem_layer or tools["dem-layer"]
     tools["orthofit"] = a.orthofit or tools["orthofit"]
@@ -143,7 +148,7 @@ def main():
             if static_packings(ensemble) < 2:
                 print(f"{entry}: fewer than two static packings, no jackknife", flush=True)
                 continue
-            set_header, sets = read_table(fit_sets(ensemble, options, a.out, tools))
+            set_header, sets = read_table(fit_sets(ensemble, options, a.groups, a.out, tools))
             versions.add(set_header.get("version", "unknown"))
             seeds.add(seed)
             alpha, prep = sets[0]["alpha_deg"], sets[0]["preparation"]
@@ -167,7 +172,9 @@ def main():
         f.write("# command: " + " ".join(shlex.quote(x) for x in ["jackknife_fits.py"] + sys.argv[1:]) + "\n")
         f.write("# version: " + ", ".join(sorted(versions)) + "\n")
         f.write("# seed: " + ", ".join(sorted(seeds)) + "\n")
-        f.write("# note: *_err is the error the fit states, *_jackknife_err the delete-one jackknife over packings\n")
+        f.write(f"# groups: {a.groups}" + (" (each packing left out in turn)" if a.groups == 0 else "") + "\n")
+        f.write("# note: *_err is the error the fit states, *_jackknife_err the jackknife over packings (one "
+                "left out at a time, or one group of them when there are more packings than groups)\n")
         w = csv.DictWriter(f, columns, lineterminator="\n")
         w.writeheader()
         for r in rows:

@@ -142,7 +142,8 @@ Estimate CostModel::remaining(std::size_t i) const {
       break;
     case StageKind::jackknife: {
       // Per ensemble not yet fitted (n static packings, two at least): two
-      // program starts, n sets of n - 1 packings coarse-grained again, n fits.
+      // program starts, G sets (G = n, or the groups when fewer) of
+      // n - n / G packings coarse-grained again, G fits.
       e.seconds = program_overhead;
       int sets = 0;
       for (std::size_t i : plan_.stages[s.inputs.at(0)].inputs) {
@@ -151,9 +152,11 @@ Estimate CostModel::remaining(std::size_t i) const {
         const int n = folder_.finished_records(ens) < p_.realizations ? p_.realizations
                                                                       : int(folder_.static_realizations(ens).size());
         if (n < 2 || file_exists(folder_.path(s) + "/" + fs::path(ens.folder).filename().string() + "/fits.csv")) continue;
-        sets += n;
-        e.seconds += 2 * program_overhead + n * (n - 1) * responses_per_packing(p_) * coarse_graining_seconds(p_.grains) +
-                     n * fit_seconds(s.model, p_);
+        const int g = p_.fit_jackknife_groups > 0 ? std::min(n, p_.fit_jackknife_groups) : n;
+        sets += g;
+        e.seconds += 2 * program_overhead +
+                     (g * n - n) * responses_per_packing(p_) * coarse_graining_seconds(p_.grains) +
+                     g * fit_seconds(s.model, p_);
       }
       e.basis = "model, " + std::to_string(sets) + " sets to fit";
       break;

@@ -161,6 +161,7 @@ Invocation invocation_of(std::size_t i, const StudyPlan& plan, const StudyParame
       const Stage& fit = plan.stages[s.inputs.at(0)];
       inv.argv = {python_interpreter(), plot_script_path("fit/study/scripts/jackknife_fits.py"), folder.path(fit),
                   "--out", dir, "--dem-layer", tools.dem_layer, "--orthofit", tools.orthofit};
+      append_from(inv.argv, s.key_args, 1);  // --groups
       if (!pending.empty()) {
         inv.state = Invocation::State::waiting;
         inv.note = "needs the fit " + fit.folder;

@@ -112,6 +112,10 @@ void declare(ParameterHandler& prm, const StudyParameters& p) {
                     "Jackknife errors of every fit: each ensemble fitted again without each static packing in turn "
                     "(fit/study/scripts/jackknife_fits.py; about 'realizations' times the fit's cost). The fit's "
                     "stated errors take its theta profiles as independent; these do not.");
+  prm.declare_entry("jackknife groups", std::to_string(p.fit_jackknife_groups), Patterns::Integer(0),
+                    "Groups of packings left out in turn (dem-layer jackknife --groups): that many fits per angle "
+                    "instead of one per static packing, and the same as one per packing when there are no more "
+                    "packings than groups. 0: each packing. Part of the jackknife's key when above 0.");
   prm.leave_subsection();
 
   prm.enter_subsection("micro");
@@ -287,6 +291,7 @@ StudyParameters read_parameters(const std::string& path, const std::string& over
   p.fit_seed = static_cast<unsigned long>(prm.get_integer("seed"));
   p.fit_options = prm.get("extra options");
   p.fit_jackknife = prm.get_bool("jackknife");
+  p.fit_jackknife_groups = int(prm.get_integer("jackknife groups"));
   prm.leave_subsection();
 
   prm.enter_subsection("micro");

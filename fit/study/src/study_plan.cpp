@@ -197,6 +197,7 @@ StudyPlan plan_study(const StudyParameters& p) {
       Stage s{StageKind::jackknife, plan.stages[f].preparation};
       s.model = plan.stages[f].model;
       s.key_args = {"jackknife_fits.py"};
+      if (p.fit_jackknife_groups > 0) append(s.key_args, {"--groups", std::to_string(p.fit_jackknife_groups)});
       s.inputs = {f};
       finish(s, plan, s.preparation + "_" + s.model, "jackknife");
       plan.stages.push_back(s);

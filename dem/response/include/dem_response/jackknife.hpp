@@ -1,12 +1,17 @@
-// The delete-one jackknife over the packings of an ensemble.  The packings
-// are its independent samples (the positions of one packing are nearly
-// uncorrelated, but a fit of the profiles is not a mean): set k is the
-// ensemble's profiles computed as if static packing k had never been made.
-// A quantity f fitted on each of the n sets has the jackknife standard error
-// sqrt((n - 1) / n * sum_k (f_k - mean f)^2): the spread of the fitted moduli
+// The jackknife over the packings of an ensemble.  The packings are its
+// independent samples (the positions of one packing are nearly uncorrelated,
+// but a fit of the profiles is not a mean): a set is the ensemble's profiles
+// computed as if some static packings had never been made.  Delete-one: set k
+// leaves out packing k.  Grouped (delete-a-group, for large ensembles, whose
+// n sets of n - 1 packings cost n^2): the n static packings in realization
+// order form G contiguous groups of n / G (sizes differing by at most one),
+// and set g leaves out group g.  A quantity f fitted on each of the G sets
+// (G = n for delete-one) has the jackknife standard error
+// sqrt((G - 1) / G * sum_g (f_g - mean f)^2): the spread of the fitted moduli
 // over packings, misfit and fit nonlinearity included, without assuming the
 // profile errors that the fit's own covariance propagates.  For the mean
-// profile itself it is exactly the standard error over packings.
+// profile it is exactly the standard error over packings (delete-one) or over
+// the group means (equal groups).
 #pragma once
 
 #include "dem_response/ensemble.hpp"
@@ -16,12 +21,14 @@
 namespace granular::dem {
 
 struct JackknifeSet {
-  int left_out = 0;               // index of the record left out
-  std::vector<Profile> profiles;  // one per theta, as ensemble_profiles(); header key jackknife_left_out
+  std::vector<int> left_out;      // indices of the records left out (one for delete-one)
+  std::vector<Profile> profiles;  // one per theta, as ensemble_profiles(); header keys jackknife_left_out
+                                  // (the indices, blank-separated) and jackknife_sets
 };
 
-// One set per static record (needs at least two).  Throws otherwise.
+// Delete-one when groups is 0 or at least the number of static records,
+// else `groups` groups.  Needs at least two static records; throws otherwise.
 std::vector<JackknifeSet> jackknife_sets(const std::vector<RealizationRecord>& records, const ResponseSetup& setup,
-                                         const Header& header_base);
+                                         const Header& header_base, int groups = 0);
 
 }  // namespace granular::dem

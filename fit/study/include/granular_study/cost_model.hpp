@@ -13,9 +13,10 @@
 //                 each (theta x min(positions, 6) per packing)
 //   fit           per angle: spectral 0.5 s, spectral+fem 2 s, fem 40 s
 //                 (at 3 theta, in proportion to their number); a jackknife
-//                 one fit per static packing of each angle (two at least)
-//                 and the n (n - 1) responses of its n sets of n - 1
-//                 packings coarse-grained again, 0.0016 n s each (23 s for
+//                 one fit per static packing of each angle (two at least),
+//                 or per group when fewer, and the packings of its sets
+//                 coarse-grained again (n sets of n - 1, or G of n - n / G),
+//                 0.0016 n s per response (23 s for
 //                 12 packings x 30 responses at 3600 grains, measured;
 //                 an ensemble still growing counts all its realizations)
 //   micro         0.02 n s per snapshot; modes 0.5 + 2.9 n^3 s per snapshot

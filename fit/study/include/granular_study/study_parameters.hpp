@@ -49,6 +49,7 @@ struct StudyParameters {
   unsigned long fit_seed = 1;
   std::string fit_options;  // verbatim to orthofit
   bool fit_jackknife = false;  // a jackknife stage per fit (fit/study/scripts/jackknife_fits.py)
+  int fit_jackknife_groups = 0;  // groups of packings left out in turn; 0: each packing
 
   // subsection micro
   bool micro = true;
