@@ -92,3 +92,9 @@ fit_cli_test(fit_cli_grading_needs_graded EXIT 2 ONE_LINE_ERROR
 if(TARGET crosscheck_core)
   include(crosscheck.cmake)
 endif()
+
+# fit/scripts/plot_scan.py: the error bars from a jackknife table (--errors).
+if(GRANULAR_PYTHON)
+  add_test(NAME fit.PlotScanErrors
+           COMMAND ${GRANULAR_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_scan.py ${PROJECT_SOURCE_DIR}/fit/scripts/plot_scan.py)
+endif()

@@ -115,7 +115,7 @@ TEST(StudyReport, TauAtZeroTiltIsComparedAsTheStiffAxisDirection) {
 // The jackknife section: what to set while the study has no jackknife stage
 // done, then the stage's table, each error with its ratio to the stated one
 // (0.0088 / 0.004 = 2.2); the drops and tau of 'Against the paper' then use
-// the jackknife errors.  G/E1 0.4 -> 0.2 with jackknife errors 0.0088 and
+// the jackknife errors, and so do the error bars of Fig. 3.  G/E1 0.4 -> 0.2 with jackknife errors 0.0088 and
 // 0.0060: ratio 2 +- 2 hypot(0.0088 / 0.4, 0.0060 / 0.2) = 2 +- 0.0744 (the
 // stated 2.5 % errors give +- 0.0707); E2/E1 with 0.02 and 0.005: 2 +- 2
 // hypot(0.05, 0.025) = 2 +- 0.112.
@@ -160,4 +160,13 @@ TEST(StudyReport, JackknifeErrorsAppearBesideTheStatedOnesAndServeTheVerdicts) {
             std::string::npos)
       << after;
   EXPECT_NE(after.find("90.0 ± 1.3 deg (jackknife error): the stiff axis along t"), std::string::npos) << after;
+  // Fig. 3 draws them too (fit/scripts/plot_scan.py --errors), and its caption says so.
+  EXPECT_NE(before.find("versus alpha (one-sigma errors, as the fit states them)"), std::string::npos) << before;
+  const std::string sources = read_file(p.output_folder + "/figures/sources.csv");
+  EXPECT_NE(sources.find("\njackknife,GG,,spectral," + f.path(*jackknife) + "/jackknife.csv,\n"), std::string::npos)
+      << sources;
+  EXPECT_NE(after.find("versus alpha (one-sigma errors: the jackknife over packings for filled points, the fit's "
+                       "stated errors for open ones)"),
+            std::string::npos)
+      << after;
 }

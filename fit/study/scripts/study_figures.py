@@ -7,7 +7,8 @@ usage: study_figures.py SOURCES.csv FIGDIR
 Writes into FIGDIR, for what the sources hold: critical.png (static fraction
 versus alpha), fig1_profiles.png (profiles and fit at two theta, Fig. 1),
 fig3_moduli.png (G/E1, E2/E1, nu21, tau versus alpha, Fig. 3), compare_moduli.png
-(the same for this study and those of 'report/compare with'), fig4_micro.png
+(the same for this study and those of 'report/compare with'; both with the
+jackknife errors of the rows of kind 'jackknife' where a study has them), fig4_micro.png
 and fig4_fabric_<preparation>.png (Fig. 4), fig5_modes.png and fig5_n70.png (Fig. 5).  The
 project's own figure scripts draw them (fem/io/scripts/plot_profiles.py,
 fit/scripts/plot_scan.py, dem/analysis/scripts/plot_micro.py and
@@ -95,10 +96,26 @@ def figure1(sources, header, figdir):
                        + ["--title", title])
 
 
+def errors_of(sources, preparation, label):
+    """The jackknife table of a study's fit of one preparation (rows kind
+    'jackknife', the study named by label, empty for this one), or None."""
+    rows = [s for s in sources if s["kind"] == "jackknife" and s["preparation"] == preparation
+            and s.get("label", "") == label]
+    return rows[0]["path"] if rows else None
+
+
+def with_errors(table, preparation, label, sources):
+    errors = errors_of(sources, preparation, label)
+    return (["--errors", errors] if errors else []) + [table]
+
+
 def figure3(sources, figdir):
-    tables = [s["path"] for s in sorted(sources, key=lambda s: s["preparation"]) if s["kind"] == "scan"]
-    if tables:
-        plot_scan.main(["plot_scan.py", os.path.join(figdir, "fig3_moduli.png")] + tables)
+    args = []
+    for s in sorted(sources, key=lambda s: s["preparation"]):
+        if s["kind"] == "scan":
+            args += with_errors(s["path"], s["preparation"], "", sources)
+    if args:
+        plot_scan.main(["plot_scan.py", os.path.join(figdir, "fig3_moduli.png")] + args)
 
 
 def compare(sources, figdir):
@@ -106,7 +123,8 @@ def compare(sources, figdir):
     if rows:
         args = []
         for s in rows:
-            args += ["--label", s.get("label", ""), s["path"]]
+            args += ["--label", s.get("label", "")] + with_errors(s["path"], s["preparation"], s.get("label", ""),
+                                                                  sources)
         plot_scan.main(["plot_scan.py", os.path.join(figdir, "compare_moduli.png")] + args)
 
 

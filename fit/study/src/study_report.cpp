@@ -484,6 +484,12 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
             o << "fitted," << s.preparation << "," << format_double(plan.stages[e].alpha_deg) << "," << s.model << ","
               << dir << "/fitted/" << plan.stages[e].folder.substr(plan.stages[e].folder.find('/') + 1) << ",\n";
       }
+      if (s.kind == StageKind::jackknife && s.model == model) {
+        o << "jackknife," << s.preparation << ",," << s.model << "," << dir << "/jackknife.csv,\n";
+        if (!others.empty())
+          o << "jackknife," << s.preparation << ",," << s.model << "," << dir << "/jackknife.csv,"
+            << csv_safe(own_label) << "\n";
+      }
       if (s.kind == StageKind::ensemble && f.has_profiles(s))
         o << "ensemble," << s.preparation << "," << format_double(s.alpha_deg) << ",," << dir << ",\n";
       if (s.kind == StageKind::micro) o << "micro," << s.preparation << "," << format_double(s.alpha_deg) << ",," << dir << ",\n";
@@ -493,6 +499,11 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
       for (const auto& [key, dir] : other.results.fit_dir)
         if (key.second == other.parameters.fit_models.front())
           o << "compare," << key.first << ",," << key.second << "," << dir << "/scan.csv," << csv_safe(other.label) << "\n";
+    for (const OtherStudy& other : others)
+      for (const auto& [key, dir] : other.results.jackknife_dir)
+        if (key.second == other.parameters.fit_models.front())
+          o << "jackknife," << key.first << ",," << key.second << "," << dir << "/jackknife.csv,"
+            << csv_safe(other.label) << "\n";
   });
   run_plot_script("fit/study/scripts/study_figures.py", {root + "/figures/sources.csv", root + "/figures"});
 
@@ -510,6 +521,14 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
       << (p.ensemble_options.empty() ? "" : ", ensemble options `" + p.ensemble_options + "`")
       << ". Fits: " << model << ". Parameters: [study.prm](study.prm).\n\n";
 
+    // The figures of fitted numbers draw the jackknife errors where a study has them (plot_scan.py --errors).
+    const auto fit_errors = [](bool any_jackknife) {
+      return std::string(any_jackknife ? "one-sigma errors: the jackknife over packings for filled points, the "
+                                         "fit's stated errors for open ones"
+                                       : "one-sigma errors, as the fit states them");
+    };
+    bool any_compared_jackknife = !r.jackknife.empty();
+    for (const OtherStudy& other : others) any_compared_jackknife |= !other.results.jackknife.empty();
     const auto figure = [&](const std::string& file, const std::string& caption) {
       if (file_exists(root + "/figures/" + file)) o << "![" << caption << "](figures/" << file << ")\n\n*" << caption << "*\n\n";
     };
@@ -537,7 +556,8 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
     o << "## Figures\n\n";
     figure("fig1_profiles.png", "Fig. 1: ensemble response profiles (points, one-sigma error bars) and the fitted "
                                 "orthotropic layer (lines) at two theta.");
-    figure("fig3_moduli.png", "Fig. 3: fitted G/E1, E2/E1, nu21 and tau versus alpha (one-sigma errors).");
+    figure("fig3_moduli.png",
+           "Fig. 3: fitted G/E1, E2/E1, nu21 and tau versus alpha (" + fit_errors(!r.jackknife.empty()) + ").");
     figure("fig4_micro.png", "Fig. 4a: bulk coordination Z, Z* (rattlers removed), friction mobilisation and volume "
                              "fraction versus alpha (standard errors over packings).");
     for (const char* prep : {"GG", "RL"})
@@ -623,7 +643,7 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
       }
       o << "\n";
       figure("compare_moduli.png", "G/E1, E2/E1, nu21 and tau versus alpha for this study and the ones it is "
-                                   "compared with (one-sigma errors).");
+                                   "compared with (" + fit_errors(any_compared_jackknife) + ").");
     }
     o << "## Against the paper (Atman et al., EPL)\n\n| statement | paper | here | verdict |\n|---|---|---|---|\n";
     for (const auto& c : compare_with_paper(p, plan, f))
