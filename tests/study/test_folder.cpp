@@ -189,3 +189,34 @@ TEST(StudyFolder, AJackknifeCostsOneFitPerStaticPackingOfEachAngle) {
   EXPECT_NEAR(CostModel(groups, p, f).remaining(g).seconds, 3 + 2 * (2 * 3 + 18 * 8 * 0.0016 * 0.2 + 4 * 0.5 * 2 / 3.0),
               1e-9);
 }
+
+// The modes estimate: the model, 0.5 + 2.9 n^3 s per snapshot (0.5232 s at
+// 200 grains), until snapshots are analysed; then the model scaled by the
+// median of the seconds they state (eigen-solve and response) over it.
+// Ratios 0.3, 0.5 and 2 (one solve that waited): median 0.5.
+TEST(StudyFolder, TheModesEstimateIsCalibratedOnTheSnapshotsAlreadyAnalysed) {
+  ScratchDir dir;
+  StudyParameters p = tiny(dir.path());
+  p.modes_snapshots = 4;
+  const StudyPlan plan = plan_study(p);
+  const StudyFolder f(p.output_folder);
+  std::vector<std::size_t> modes;
+  for (std::size_t i = 0; i < plan.stages.size(); ++i)
+    if (plan.stages[i].kind == StageKind::modes) modes.push_back(i);
+  ASSERT_EQ(modes.size(), 2u);
+  const double model = 0.5 + 2.9 * 0.2 * 0.2 * 0.2;
+  EXPECT_NEAR(CostModel(plan, p, f).remaining(modes[1]).seconds, 3 + 4 * model, 1e-9);
+  EXPECT_EQ(CostModel(plan, p, f).remaining(modes[1]).basis, "model");
+  const double ratios[] = {0.3, 0.5, 2};
+  for (int k = 0; k < 3; ++k) {
+    const std::string part = f.path(plan.stages[modes[0]]) + "/r00000" + std::to_string(k);
+    fs::create_directories(part);
+    write_file(part + "/summary.csv", "# kind: vibration-modes-summary\nfile,n70,seconds,response_seconds\nr.snap,9," +
+                                          std::to_string(ratios[k] * model - 0.01) + ",0.01\n");
+  }
+  const CostModel cost(plan, p, f);
+  EXPECT_NEAR(cost.modes_calibration(), 0.5, 1e-5);
+  EXPECT_NEAR(cost.remaining(modes[0]).seconds, 3 + 1 * 0.5 * model, 1e-5);  // 3 of 4 snapshots analysed
+  EXPECT_NEAR(cost.remaining(modes[1]).seconds, 3 + 4 * 0.5 * model, 1e-5);
+  EXPECT_EQ(cost.remaining(modes[1]).basis, "model x 0.50 (calibrated on 3 snapshots)");
+}

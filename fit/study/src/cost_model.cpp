@@ -1,5 +1,7 @@
 #include "granular_study/cost_model.hpp"
 
+#include "granular_study/study_table.hpp"
+
 #include "granular_io/atomic_file.hpp"
 #include "granular_io/command_line.hpp"
 
@@ -47,6 +49,12 @@ ScanAngles critical_scan_angles(const StudyParameters& p) {
   return n;
 }
 
+// One snapshot's eigen-solve and response (the wall time dem-layer modes states, on 2 threads).
+double modes_seconds(int grains) {
+  const double n = grains / 1000.0;
+  return 0.5 + 2.9 * n * n * n;
+}
+
 // One fit of an ensemble's theta profiles (the model's cost per angle at 3 theta).
 double fit_seconds(const std::string& model, const StudyParameters& p) {
   const double per = model == "fem" ? 40 : model == "spectral" ? 0.5 : 2;
@@ -90,6 +98,20 @@ CostModel::CostModel(const StudyPlan& plan, const StudyParameters& p, const Stud
   }
   calibration_records_ = int(measured_over_modelled.size());
   if (calibration_records_ > 0) calibration_ = median(measured_over_modelled);
+  // The modes model on the seconds (eigen-solve and response) that each analysed snapshot states.
+  std::vector<double> modes_ratio;
+  for (const Stage& s : plan.stages) {
+    if (s.kind != StageKind::modes) continue;
+    for (const std::string& part : folder.part_tables(s)) {
+      const Table t = read_table(part);
+      for (std::size_t i = 0; i < t.rows.size(); ++i) {
+        const double wall = t.number(i, "seconds") + t.number(i, "response_seconds");
+        if (std::isfinite(wall)) modes_ratio.push_back(wall / modes_seconds(p.grains));
+      }
+    }
+  }
+  modes_calibration_snapshots_ = int(modes_ratio.size());
+  if (modes_calibration_snapshots_ > 0) modes_calibration_ = median(modes_ratio);
 }
 
 Estimate CostModel::remaining(std::size_t i) const {
@@ -167,8 +189,10 @@ Estimate CostModel::remaining(std::size_t i) const {
       break;
     case StageKind::modes: {
       const int left = std::max(0, p_.modes_snapshots - folder_.finished_parts(s));
-      e.seconds = program_overhead + left * (0.5 + 2.9 * n * n * n) + again(s);
-      e.basis = "model";
+      e.seconds = program_overhead + left * modes_calibration_ * modes_seconds(p_.grains) + again(s);
+      std::snprintf(basis, sizeof basis, "model x %.2f (calibrated on %d snapshots)", modes_calibration_,
+                    modes_calibration_snapshots_);
+      e.basis = modes_calibration_snapshots_ > 0 ? basis : "model";
       break;
     }
   }

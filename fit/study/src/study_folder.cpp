@@ -129,13 +129,14 @@ int StudyFolder::finished_preparations(const Stage& c) const {
   return int(files_in(path(c) + "/scan.csv.work", "a", ".txt").size());
 }
 
-int StudyFolder::finished_parts(const Stage& s) const {
+std::vector<std::string> StudyFolder::part_tables(const Stage& s) const {
   const char* table = s.kind == StageKind::modes ? "summary.csv" : "fits.csv";
-  int n = 0;
+  std::vector<std::string> v;
   std::error_code ec;
   for (fs::directory_iterator it(path(s), ec), end; !ec && it != end; it.increment(ec))
-    if (it->is_directory() && file_exists((it->path() / table).string())) ++n;
-  return n;
+    if (it->is_directory() && file_exists((it->path() / table).string())) v.push_back((it->path() / table).string());
+  std::sort(v.begin(), v.end());
+  return v;
 }
 
 }  // namespace granular::study

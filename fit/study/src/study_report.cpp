@@ -7,29 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 namespace granular::study {
 
 namespace {
 
 constexpr double nan_value = std::numeric_limits<double>::quiet_NaN();
-
-std::string trim(const std::string& s) {
-  const auto a = s.find_first_not_of(" \t\r");
-  if (a == std::string::npos) return {};
-  return s.substr(a, s.find_last_not_of(" \t\r") - a + 1);
-}
-
-std::vector<std::string> split_commas(const std::string& line) {
-  std::vector<std::string> v;
-  std::stringstream in(line);
-  std::string item;
-  while (std::getline(in, item, ',')) v.push_back(trim(item));
-  return v;
-}
 
 std::string fixed(double x, int digits) {
   if (!std::isfinite(x)) return "n/a";
@@ -111,17 +95,6 @@ Results collect(const StudyPlan& plan, const StudyFolder& f) {
     }
   }
   return r;
-}
-
-// The value of a table's cell or header entry, NaN when absent or not a number.
-double number_in(const std::map<std::string, std::string>& entries, const std::string& key) {
-  const auto it = entries.find(key);
-  if (it == entries.end()) return nan_value;
-  try {
-    return std::stod(it->second);
-  } catch (const std::exception&) {
-    return nan_value;
-  }
 }
 
 // alpha_c of a critical scan's table, NaN when it has none.
@@ -225,40 +198,6 @@ std::string csv_safe(std::string text) {
 }
 
 }  // namespace
-
-double Table::number(std::size_t row, const std::string& column) const {
-  return row < rows.size() ? number_in(rows[row], column) : nan_value;
-}
-
-Table read_table(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open table '" + path + "'");
-  Table t;
-  std::vector<std::string> columns;
-  std::string line;
-  while (std::getline(in, line)) {
-    line = trim(line);
-    if (line.empty()) continue;
-    if (line[0] == '#') {
-      const auto colon = line.find(':');
-      if (colon != std::string::npos) t.header[trim(line.substr(1, colon - 1))] = trim(line.substr(colon + 1));
-      continue;
-    }
-    const auto cells = split_commas(line);
-    if (columns.empty()) {
-      columns = cells;
-      continue;
-    }
-    if (cells.size() != columns.size())
-      throw std::runtime_error("table '" + path + "': a row has " + std::to_string(cells.size()) + " cells, not " +
-                               std::to_string(columns.size()));
-    std::map<std::string, std::string> row;
-    for (std::size_t k = 0; k < cells.size(); ++k) row[columns[k]] = cells[k];
-    t.rows.push_back(row);
-  }
-  if (columns.empty()) throw std::runtime_error("table '" + path + "' has no column names");
-  return t;
-}
 
 std::vector<Comparison> compare_with_paper(const StudyParameters& p, const StudyPlan& plan, const StudyFolder& f) {
   const Results r = collect(plan, f);

@@ -19,7 +19,10 @@
 //                 0.0016 n s per response (23 s for
 //                 12 packings x 30 responses at 3600 grains, measured;
 //                 an ensemble still growing counts all its realizations)
-//   micro         0.02 n s per snapshot; modes 0.5 + 2.9 n^3 s per snapshot
+//   micro         0.02 n s per snapshot; modes 0.5 + 2.9 n^3 s per snapshot,
+//                 scaled by the median of measured / modelled over the
+//                 snapshots already analysed (the seconds their summary.csv
+//                 states: 39 to 60 s at 3600 grains, against 135 modelled)
 //   every program start with its figure: 3 s
 #pragma once
 
@@ -42,6 +45,7 @@ public:
   Estimate remaining(std::size_t i) const;
   double calibration() const { return calibration_; }
   int calibration_records() const { return calibration_records_; }
+  double modes_calibration() const { return modes_calibration_; }
 
   // The model's seconds for one packing: preparation and `responses` MD responses.
   static double packing_seconds(const std::string& preparation, int grains, int responses);
@@ -52,6 +56,8 @@ private:
   const StudyFolder& folder_;
   double calibration_ = 1;
   int calibration_records_ = 0;
+  double modes_calibration_ = 1;
+  int modes_calibration_snapshots_ = 0;
   int parallel_ = 1;  // threads x MPI ranks
 };
 

@@ -47,7 +47,9 @@ public:
   // Critical scans: finished preparations of an interrupted scan.
   int finished_preparations(const Stage& critical) const;
   // Modes: snapshots already analysed; jackknife: ensembles already fitted.
-  int finished_parts(const Stage& s) const;
+  // part_tables() gives their tables (summary.csv, fits.csv), one per part.
+  int finished_parts(const Stage& s) const { return int(part_tables(s).size()); }
+  std::vector<std::string> part_tables(const Stage& s) const;
 
   // The file that marks a stage whose inputs had nothing to analyse (an
   // ensemble where every layer flowed), instead of its outputs.

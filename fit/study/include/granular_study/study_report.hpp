@@ -6,6 +6,7 @@
 #pragma once
 
 #include "granular_study/study_folder.hpp"
+#include "granular_study/study_table.hpp"
 
 #include <map>
 #include <string>
@@ -13,14 +14,6 @@
 #include <vector>
 
 namespace granular::study {
-
-// A CSV table in the project's style: '# key: value' header, column names, rows.
-struct Table {
-  std::map<std::string, std::string> header;
-  std::vector<std::map<std::string, std::string>> rows;
-  double number(std::size_t row, const std::string& column) const;  // NaN when absent or not a number
-};
-Table read_table(const std::string& path);  // throws naming the file
 
 // One paper statement and the measured value.
 struct Comparison {
