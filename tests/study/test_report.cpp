@@ -123,6 +123,7 @@ TEST(StudyReport, JackknifeErrorsAppearBesideTheStatedOnesAndServeTheVerdicts) {
   ScratchDir dir;
   StudyParameters p = tiny(dir.file("jk"), 0.5, "");
   p.fit_jackknife = true;
+  p.compare_with = {dir.file("not_run_yet")};  // for the section "Beyond the paper"
   fitted_study(p, 0.4, 2);
   const StudyPlan plan = plan_study(p);
   const StudyFolder f(p.output_folder);
@@ -160,6 +161,10 @@ TEST(StudyReport, JackknifeErrorsAppearBesideTheStatedOnesAndServeTheVerdicts) {
             std::string::npos)
       << after;
   EXPECT_NE(after.find("90.0 ± 1.3 deg (jackknife error): the stiff axis along t"), std::string::npos) << after;
+  // So do the values at the smallest alpha in "Beyond the paper".
+  EXPECT_NE(after.find("| 0 to 10 | 0.4000 ± 0.0088 | 2.000 ± 0.074 | 0.400 ± 0.020 | 2.00 ± 0.11 | 90.0 ± 1.3 |"),
+            std::string::npos)
+      << after;
   // Fig. 3 draws them too (fit/scripts/plot_scan.py --errors), and its caption says so.
   EXPECT_NE(before.find("versus alpha (one-sigma errors, as the fit states them)"), std::string::npos) << before;
   const std::string sources = read_file(p.output_folder + "/figures/sources.csv");

@@ -549,10 +549,14 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
       o << "## Beyond the paper: other frictions, contact laws and sizes\n\n"
         << "The fitted moduli of the studies named in `report/compare with` (each with its own first fit model), "
            "beside this study's. The drop is the value at the smallest alpha over the value at the largest, "
-           "with its propagated standard error (from the jackknife errors where a study has them).\n\n"
+           "with its propagated standard error. Errors are the jackknife ones where a study has them (for a drop: at "
+           "both ends), else the fit's stated ones.\n\n"
         << "| study | preparation | alpha_c (deg) | alpha (deg) | G/E1 at the smallest alpha | G/E1 drop | "
            "E2/E1 at the smallest alpha | E2/E1 drop | tau at the smallest alpha (deg) |\n"
         << "|---|---|---|---|---|---|---|---|---|\n";
+      const auto value_at = [](const Table& t, std::size_t i, const std::string& column, const Table* jackknife) {
+        return with_error(t.number(i, column), error_of(t, i, column, jackknife).value);
+      };
       const auto rows = [&](const std::string& label, const std::string& fit_model, const Results& res) {
         for (const auto& [key, t] : res.fits) {
           if (key.second != fit_model || t.rows.empty()) continue;
@@ -564,10 +568,9 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
           o << "| " << label << " | " << key.first << " | "
             << fixed(crit == res.critical.end() ? nan_value : alpha_c_of(crit->second), 2) << " | "
             << format_double(t.number(a, "alpha_deg")) << " to " << format_double(t.number(idx.back(), "alpha_deg"))
-            << " | " << with_error(t.number(a, "G_over_E1"), t.number(a, "G_over_E1_err")) << " | "
-            << with_error(g.mean, g.error) << " | " << with_error(t.number(a, "E2_over_E1"), t.number(a, "E2_over_E1_err"))
-            << " | " << with_error(e2.mean, e2.error) << " | "
-            << with_error(t.number(a, "tau_deg"), t.number(a, "tau_deg_err")) << " |\n";
+            << " | " << value_at(t, a, "G_over_E1", res.jackknife_of(key)) << " | " << with_error(g.mean, g.error)
+            << " | " << value_at(t, a, "E2_over_E1", res.jackknife_of(key)) << " | " << with_error(e2.mean, e2.error)
+            << " | " << value_at(t, a, "tau_deg", res.jackknife_of(key)) << " |\n";
         }
       };
       rows(own_label, model, r);
