@@ -1,0 +1,32 @@
+# fem/io/src/write_version.cmake on a scratch repository (cmake -P, -DSCRIPT=
+# the script, -DWORK= a scratch folder): the commit's describe when the tree
+# is clean; still that when only a tracked file under data/ changed (a study
+# run rewrites its logs there); "-dirty" when a tracked source file changed.
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}/repo/data")
+file(WRITE "${WORK}/repo/src.cpp" "int main() {}\n")
+file(WRITE "${WORK}/repo/data/log.txt" "first\n")
+file(WRITE "${WORK}/version.in" "@GRANULAR_SOURCE_VERSION@")
+foreach(step "init -q" "add ." "-c user.name=t -c user.email=t@t commit -q -m first" "tag v1")
+  separate_arguments(args UNIX_COMMAND "${step}")
+  execute_process(COMMAND git ${args} WORKING_DIRECTORY "${WORK}/repo" RESULT_VARIABLE r OUTPUT_QUIET)
+  if(NOT r EQUAL 0)
+    message(FATAL_ERROR "git ${step} failed")
+  endif()
+endforeach()
+function(expect_version what expected)
+  execute_process(COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${WORK}/repo -DINPUT=${WORK}/version.in
+                          -DOUTPUT=${WORK}/version.txt -P ${SCRIPT} RESULT_VARIABLE r)
+  file(READ "${WORK}/version.txt" version)
+  string(STRIP "${version}" version)
+  if(NOT r EQUAL 0 OR NOT version STREQUAL expected)
+    message(FATAL_ERROR "${what}: version '${version}', expected '${expected}'")
+  endif()
+endfunction()
+expect_version("clean tree" "v1")
+file(WRITE "${WORK}/repo/data/log.txt" "rewritten by a run\n")
+file(WRITE "${WORK}/repo/data/new_record.txt" "untracked\n")
+expect_version("only data/ changed" "v1")
+file(APPEND "${WORK}/repo/src.cpp" "// changed\n")
+expect_version("a source file changed" "v1-dirty")
+file(REMOVE_RECURSE "${WORK}")
