@@ -1,6 +1,7 @@
 // Resume and skip: a stage is done only with its key and its outputs; the
 // dry run shows what is done, what remains, and estimates it from records.
 #include "granular_study/cost_model.hpp"
+#include "granular_study/folder_lock.hpp"
 #include "granular_study/study_folder.hpp"
 #include "granular_study/study_runner.hpp"
 #include "study_test_support.hpp"
@@ -10,7 +11,11 @@
 #include <filesystem>
 #include <sstream>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 using namespace granular::study;
+using study_test::read_file;
 using study_test::ScratchDir;
 using study_test::write_file;
 namespace fs = std::filesystem;
@@ -219,4 +224,46 @@ TEST(StudyFolder, TheModesEstimateIsCalibratedOnTheSnapshotsAlreadyAnalysed) {
   EXPECT_NEAR(cost.remaining(modes[0]).seconds, 3 + 1 * 0.5 * model, 1e-5);  // 3 of 4 snapshots analysed
   EXPECT_NEAR(cost.remaining(modes[1]).seconds, 3 + 4 * 0.5 * model, 1e-5);
   EXPECT_EQ(cost.remaining(modes[1]).basis, "model x 0.50 (calibrated on 3 snapshots)");
+}
+
+// One run per output folder: while a run holds it, a second one is refused
+// in one line naming the folder and the holder's pid, before it writes
+// anything; a dry run (it writes nothing) is not; the lock goes with its
+// holder, also when the holder dies without cleaning up (the kernel drops
+// an flock with its process; the stale file left behind locks nothing).
+TEST(StudyFolder, ASecondRunOfTheSameFolderIsRefusedWhileTheFirstRuns) {
+  ScratchDir dir;
+  const StudyParameters p = tiny(dir.path());
+  fs::create_directories(p.output_folder);
+  const std::string lock_file = p.output_folder + "/" + FolderLock::file_name;
+  RunRequest r;
+  r.parameters = p;
+  r.tools = {"/bin/false", "/bin/false"};
+  r.quiet = true;
+  std::ostringstream out;
+  {
+    const FolderLock first(p.output_folder);
+    const std::string pid = std::to_string(getpid());
+    EXPECT_EQ(read_file(lock_file), pid + "\n");
+    try {
+      run_study(r, out);
+      ADD_FAILURE() << "a second run was not refused";
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()), "'" + p.output_folder + "' is in use by another granular-study run (pid " + pid +
+                                           "): wait for it to end or stop it, then rerun");
+    }
+    EXPECT_FALSE(fs::exists(p.output_folder + "/study.prm"));
+    r.dry_run = true;
+    EXPECT_EQ(run_study(r, out), 0);
+  }
+  EXPECT_FALSE(fs::exists(lock_file)) << "the holder removes its file";
+  const pid_t child = fork();
+  if (child == 0) {
+    new FolderLock(p.output_folder);  // never destroyed: the file stays
+    _exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(fs::exists(lock_file)) << "the dead holder's file is left";
+  EXPECT_NO_THROW(FolderLock again(p.output_folder));
 }

@@ -1,6 +1,7 @@
 #include "granular_study/study_runner.hpp"
 
 #include "granular_study/cost_model.hpp"
+#include "granular_study/folder_lock.hpp"
 #include "granular_study/study_report.hpp"
 #include "granular_study/subprocess.hpp"
 
@@ -173,6 +174,7 @@ int run_study(const RunRequest& r, std::ostream& out) {
   const StudyPlan plan = plan_study(p);
   const StudyFolder folder(p.output_folder);
   make_directories(p.output_folder + "/logs");
+  const FolderLock lock(p.output_folder);
   {  // the parameters of the last run, for `granular-study report`; rewritten only when they change
     std::ostringstream prm;
     write_parameters(prm, p);
