@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -174,4 +175,37 @@ TEST(StudyReport, JackknifeErrorsAppearBesideTheStatedOnesAndServeTheVerdicts) {
                        "stated errors for open ones)"),
             std::string::npos)
       << after;
+}
+
+// The stiff axis beside the axis of most contact normals (the micro stage's
+// theta2, deg from n toward +t like tau), taken modulo 180 deg: packings at
+// 87, 89 and -89 deg about the mean moments' axis of 88 deg are deviations
+// -1, +1, +3, so 89.0 +- 2 / sqrt(3) = 89.0 +- 1.2 deg, 1.0 deg from tau = 90.
+TEST(StudyReport, TheStiffAxisIsSetBesideTheAxisOfMostContacts) {
+  ScratchDir dir;
+  const StudyParameters p = tiny(dir.file("fabric"), 0.5, "");
+  fitted_study(p, 0.4, 2, 90);
+  const StudyPlan plan = plan_study(p);
+  const StudyFolder f(p.output_folder);
+  for (const Stage& s : plan.stages) {
+    if (s.kind != StageKind::micro || s.alpha_deg != 0) continue;
+    fs::create_directories(f.path(s));
+    const double two_axis = 2 * 88 * std::acos(-1.0) / 180;
+    std::ostringstream summary;
+    summary.precision(17);
+    summary << "# kind: micro-summary\npreparation,alpha_deg,n_snapshots,phi,phi_err,a2,a2_err,mean_cos2,mean_sin2\n"
+            << "GG,0,3,0.82,0.001,0.1,0.01," << 0.05 * std::cos(two_axis) << "," << 0.05 * std::sin(two_axis) << "\n";
+    write_file(f.path(s) + "/micro_summary.csv", summary.str());
+    write_file(f.path(s) + "/micro_snapshots.csv",
+               "# kind: micro-snapshots\nfile,preparation,alpha_deg,a2,theta2_deg\na,GG,0,0.1,87\nb,GG,0,0.1,89\n"
+               "c,GG,0,0.1,-89\n");
+    f.mark_done(s);
+  }
+  const std::string report = read_file(write_report(p, plan, f, "test"));
+  EXPECT_NE(report.find("| 0.100 ± 0.010 | 89.0 ± 1.2 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("90.0 ± 1.0 deg: the stiff axis along t, 3.0 deg from the paper's; the axis of most contacts "
+                        "(micro) is at 89.0 ± 1.2 deg, 1.0 deg from the stiff one"),
+            std::string::npos)
+      << report;
+  EXPECT_TRUE(fs::exists(p.output_folder + "/figures/fig4_fabric_axis.png"));
 }

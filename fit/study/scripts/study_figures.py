@@ -9,7 +9,8 @@ versus alpha), fig1_profiles.png (profiles and fit at two theta, Fig. 1),
 fig3_moduli.png (G/E1, E2/E1, nu21, tau versus alpha, Fig. 3), compare_moduli.png
 (the same for this study and those of 'report/compare with'; both with the
 jackknife errors of the rows of kind 'jackknife' where a study has them), fig4_micro.png
-and fig4_fabric_<preparation>.png (Fig. 4), fig5_modes.png and fig5_n70.png (Fig. 5).  The
+and fig4_fabric_<preparation>.png (Fig. 4), fig4_fabric_axis.png (the fitted stiff
+axis tau beside the axis of most contacts, theta2 of the micro stage), fig5_modes.png and fig5_n70.png (Fig. 5).  The
 project's own figure scripts draw them (fem/io/scripts/plot_profiles.py,
 fit/scripts/plot_scan.py, dem/analysis/scripts/plot_micro.py and
 plot_modes.py); every PNG is written to a temporary and renamed.
@@ -152,6 +153,47 @@ def figure4(sources, figdir):
     shutil.rmtree(work)
 
 
+def fabric_axis(micro_dir):
+    """The axis of most contact normals (deg from n toward +t, as tau): each
+    packing's theta2 as a deviation, modulo 180, from the axis of the mean
+    moments; mean and standard error (the report's table computes the same)."""
+    _, summary = read_table(os.path.join(micro_dir, "micro_summary.csv"))
+    axis = 0.5 * math.degrees(math.atan2(num(summary[0]["mean_sin2"]), num(summary[0]["mean_cos2"])))
+    path = os.path.join(micro_dir, "micro_snapshots.csv")
+    if not os.path.exists(path):
+        return axis, float("nan")
+    dev = [num(r["theta2_deg"]) - axis for r in read_table(path)[1]]
+    m, e = mean_error([d - 180 * round(d / 180) for d in dev])
+    return axis + m, e
+
+
+def figure_fabric_axis(sources, figdir):
+    """tau (the fit, jackknife errors where computed) beside the fabric axis (micro) versus alpha."""
+    micro = [s for s in sources if s["kind"] == "micro"]
+    fits = {s["preparation"]: s["path"] for s in sources if s["kind"] == "scan"}
+    errors = {s["preparation"]: s["path"] for s in sources if s["kind"] == "jackknife" and not s.get("label")}
+    if not micro or not fits:
+        return
+    fig, ax = plt.subplots(figsize=(6.5, 4.3), constrained_layout=True)
+    for prep in sorted(fits, key=lambda p: (p != "GG", p)):
+        s = plot_scan.series(fits[prep], errors.get(prep)).get(prep)
+        if not s:
+            continue
+        line = ax.errorbar(s["alpha"], s["tau_deg"], yerr=s["tau_deg_err"], fmt="o-", ms=4, capsize=2,
+                           label=f"{prep}: stiff axis tau (fit)")
+        sel = sorted([m for m in micro if m["preparation"] == prep], key=lambda m: num(m["alpha_deg"]))
+        if sel:
+            axes = [fabric_axis(m["path"]) for m in sel]
+            ax.errorbar([num(m["alpha_deg"]) for m in sel], [a for a, _ in axes], yerr=[e for _, e in axes], fmt="s--",
+                        ms=4, capsize=2, mfc="white", color=line[0].get_color(),
+                        label=f"{prep}: axis of most contacts theta2 (micro)")
+    ax.set_xlabel("alpha (deg)")
+    ax.set_ylabel("angle from n toward +t (deg)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, os.path.join(figdir, "fig4_fabric_axis.png"))
+
+
 def mean_error(values):
     v = [x for x in values if math.isfinite(x)]
     if not v:
@@ -219,6 +261,7 @@ def main(argv):
     figure1(sources, header, figdir)
     figure3(sources, figdir)
     compare(sources, figdir)
+    figure_fabric_axis(sources, figdir)
     figure4(sources, figdir)
     figure5(sources, figdir)
     return 0

@@ -59,6 +59,7 @@ struct Results {
   std::map<std::string, Table> critical;                         // preparation
   std::map<std::pair<std::string, std::string>, Table> fits;     // (preparation, model)
   std::map<std::pair<std::string, double>, Table> micro;         // (preparation, alpha)
+  std::map<std::pair<std::string, double>, MeanError> fabric_axis;  // (preparation, alpha), deg from n
   std::map<std::pair<std::string, double>, Table> modes;         // (preparation, alpha)
   std::map<std::pair<std::string, double>, std::string> modes_dir;
   std::map<std::pair<std::string, std::string>, std::string> fit_dir;  // (preparation, model)
@@ -71,6 +72,22 @@ struct Results {
   }
 };
 
+// The axis of most contact normals, deg from n toward +t, the convention of
+// tau (dem-layer micro: P(a) = [1 + a2 cos 2(a - theta2) + ...] / 2 pi):
+// theta2 of each packing (micro_snapshots.csv) as a deviation, modulo 180
+// deg, from the axis of the ensemble's mean moments; mean and standard error.
+MeanError fabric_axis(const Table& summary, const Table& snapshots) {
+  const double axis = 0.5 * std::atan2(summary.number(0, "mean_sin2"), summary.number(0, "mean_cos2")) * 180 / std::acos(-1.0);
+  std::vector<double> deviation;
+  for (std::size_t i = 0; i < snapshots.rows.size(); ++i) {
+    const double d = snapshots.number(i, "theta2_deg") - axis;
+    if (std::isfinite(d)) deviation.push_back(d - 180 * std::round(d / 180));
+  }
+  MeanError m = mean_error(deviation);
+  m.mean += axis;
+  return m;
+}
+
 Results collect(const StudyPlan& plan, const StudyFolder& f) {
   Results r;
   for (const Stage& s : plan.stages) {
@@ -82,7 +99,12 @@ Results collect(const StudyPlan& plan, const StudyFolder& f) {
         r.fits[{s.preparation, s.model}] = read_table(dir + "/scan.csv");
         r.fit_dir[{s.preparation, s.model}] = dir;
         break;
-      case StageKind::micro: r.micro[{s.preparation, s.alpha_deg}] = read_table(dir + "/micro_summary.csv"); break;
+      case StageKind::micro: {
+        const Table& summary = r.micro[{s.preparation, s.alpha_deg}] = read_table(dir + "/micro_summary.csv");
+        if (file_exists(dir + "/micro_snapshots.csv"))
+          r.fabric_axis[{s.preparation, s.alpha_deg}] = fabric_axis(summary, read_table(dir + "/micro_snapshots.csv"));
+        break;
+      }
       case StageKind::modes:
         r.modes[{s.preparation, s.alpha_deg}] = read_table(dir + "/modes_summary.csv");
         r.modes_dir[{s.preparation, s.alpha_deg}] = dir;
@@ -305,6 +327,12 @@ std::vector<Comparison> compare_with_paper(const StudyParameters& p, const Study
         c.measured = with_error(tau, err.value) + " deg" + (err.jackknife ? " (jackknife error)" : "") +
                      ": the stiff axis " + (axis_distance_deg(tau, 0) < 45 ? "along n" : "along t") + ", " +
                      fixed(off, 1) + " deg from the paper's";
+        // Why, where the micro stage is done: the stiff axis and the axis of most contacts.
+        const auto axis = r.fabric_axis.find({"GG", t.number(i, "alpha_deg")});
+        if (axis != r.fabric_axis.end())
+          c.measured += "; the axis of most contacts (micro) is at " +
+                        with_error(axis->second.mean, axis->second.error) + " deg, " +
+                        fixed(axis_distance_deg(tau, axis->second.mean), 1) + " deg from the stiff one";
         c.verdict = verdict(true, off <= 3 + 2 * (std::isfinite(err.value) ? err.value : 0));
       }
     }
@@ -503,6 +531,9 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
       figure(std::string("fig4_fabric_") + prep + ".png",
              std::string("Fig. 4b (") + prep + "): contact-angle distributions (histogram) with their 4th-order "
                  "Fourier fit (line), lobes (red, orange) and gaps (blue, cyan), at three alpha.");
+    figure("fig4_fabric_axis.png", "The fitted stiff axis tau (points, " + fit_errors(!r.jackknife.empty()) +
+                                       ") and the axis of most contact normals theta2 (open squares, standard errors "
+                                       "over packings) versus alpha, both in degrees from n toward +t.");
     figure("fig5_modes.png", "Fig. 5: cumulative density of states Q(omega), D(omega) and the cumulated c_i^2 of the "
                              "response, for several alpha.");
     figure("fig5_n70.png", "Fig. 5 (inset): n70 and omega70 versus alpha (standard errors over packings).");
@@ -524,16 +555,23 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
     if (!r.fits.empty()) write_jackknife_section(o, r, root);
     if (!r.micro.empty()) {
       o << "## Microstructure (bulk, mean ± standard error over packings)\n\n"
-        << "| preparation | alpha (deg) | packings | phi | Z | Z* | rattlers | mobilisation | lobes (deg) |\n"
-        << "|---|---|---|---|---|---|---|---|---|\n";
-      for (const auto& [key, t] : r.micro)
+        << "| preparation | alpha (deg) | packings | phi | Z | Z* | rattlers | mobilisation | lobes (deg) | a2 | "
+           "fabric axis theta2 (deg) |\n"
+        << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+      for (const auto& [key, t] : r.micro) {
+        const auto axis = r.fabric_axis.find(key);
         o << "| " << key.first << " | " << format_double(key.second) << " | " << format_double(t.number(0, "n_snapshots"))
           << " | " << with_error(t.number(0, "phi"), t.number(0, "phi_err")) << " | "
           << with_error(t.number(0, "Z"), t.number(0, "Z_err")) << " | " << with_error(t.number(0, "Z_star"), t.number(0, "Z_star_err"))
           << " | " << with_error(t.number(0, "rattler_fraction"), t.number(0, "rattler_fraction_err")) << " | "
           << with_error(t.number(0, "mobilisation"), t.number(0, "mobilisation_err")) << " | "
-          << fixed(t.number(0, "lobe1_deg"), 0) << ", " << fixed(t.number(0, "lobe2_deg"), 0) << " |\n";
-      o << "\n";
+          << fixed(t.number(0, "lobe1_deg"), 0) << ", " << fixed(t.number(0, "lobe2_deg"), 0) << " | "
+          << with_error(t.number(0, "a2"), t.number(0, "a2_err")) << " | "
+          << (axis == r.fabric_axis.end() ? "n/a" : with_error(axis->second.mean, axis->second.error)) << " |\n";
+      }
+      o << "\nThe fabric axis theta2 is the direction of most contact normals (P(a) = [1 + a2 cos 2(a - theta2) + "
+           "a4 cos 4(a - theta4)] / 2 pi), in degrees from n toward +t like tau: the fitted stiff axis can be set "
+           "beside it (figures/fig4_fabric_axis.png).\n\n";
     }
     if (!r.modes.empty()) {
       o << "## Vibration modes (response to theta = " << format_double(p.modes_theta) << " deg)\n\n"
