@@ -102,7 +102,7 @@ TEST(StudyReport, ComparedStudiesAppearBesideThisOne) {
 TEST(StudyReport, TauAtZeroTiltIsComparedAsTheStiffAxisDirection) {
   ScratchDir dir;
   const auto tau_verdict = [&](double tau) {
-    const StudyParameters p = tiny(dir.file("tau" + std::to_string(int(tau))), 0.5, "");
+    const StudyParameters p = tiny(dir.file("tau" + std::to_string(tau)), 0.5, "");
     fitted_study(p, 0.4, 2, tau);
     for (const Comparison& c : compare_with_paper(p, plan_study(p), StudyFolder(p.output_folder)))
       if (c.statement.rfind("tau at alpha = 0", 0) == 0) return c.verdict + ": " + c.measured;
@@ -111,6 +111,7 @@ TEST(StudyReport, TauAtZeroTiltIsComparedAsTheStiffAxisDirection) {
   EXPECT_EQ(tau_verdict(90), "agrees: 90.0 ± 1.0 deg: the stiff axis along t, 3.0 deg from the paper's");
   EXPECT_EQ(tau_verdict(-87), "agrees: -87.0 ± 1.0 deg: the stiff axis along t, 0.0 deg from the paper's");
   EXPECT_EQ(tau_verdict(0), "differs: 0.0 ± 1.0 deg: the stiff axis along n, 87.0 deg from the paper's");
+  EXPECT_EQ(tau_verdict(-0.01), "differs: 0.0 ± 1.0 deg: the stiff axis along n, 87.0 deg from the paper's");
 }
 
 // The jackknife section: what to set while the study has no jackknife stage

@@ -19,7 +19,9 @@ std::string fixed(double x, int digits) {
   if (!std::isfinite(x)) return "n/a";
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.*f", digits, x);
-  return buf;
+  const std::string text = buf;
+  // A small negative number rounded to zero reads "0.0", not "-0.0".
+  return text[0] == '-' && text.find_first_not_of("-0.") == std::string::npos ? text.substr(1) : text;
 }
 
 // "0.338 ± 0.003": the value to the error's first significant digits.
