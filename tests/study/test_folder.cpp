@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include <sys/wait.h>
@@ -224,6 +225,50 @@ TEST(StudyFolder, TheModesEstimateIsCalibratedOnTheSnapshotsAlreadyAnalysed) {
   EXPECT_NEAR(cost.remaining(modes[0]).seconds, 3 + 1 * 0.5 * model, 1e-5);  // 3 of 4 snapshots analysed
   EXPECT_NEAR(cost.remaining(modes[1]).seconds, 3 + 4 * 0.5 * model, 1e-5);
   EXPECT_EQ(cost.remaining(modes[1]).basis, "model x 0.50 (calibrated on 3 snapshots)");
+}
+
+// The kinds without records of their own are scaled by their finished
+// stages: a GG fit recorded at 6 s of wall against 12 s modelled makes the
+// RL fit's estimate half the model (3 + 2 x 0.5 x 2 / 3 s: two angles,
+// spectral, 2 theta); the micro estimates keep the model; a duration left in
+// an unfinished stage, or unreadable, calibrates nothing.
+TEST(StudyFolder, FitEstimatesAreCalibratedOnTheFitsAlreadyRun) {
+  ScratchDir dir;
+  StudyParameters p = tiny(dir.path());
+  p.preparations = {"GG", "RL"};
+  p.alpha["RL"] = {0, 10};
+  const StudyPlan plan = plan_study(p);
+  const StudyFolder f(p.output_folder);
+  std::map<std::string, std::size_t> fit, micro;
+  for (std::size_t i = 0; i < plan.stages.size(); ++i) {
+    if (plan.stages[i].kind == StageKind::fit) fit[plan.stages[i].preparation] = i;
+    if (plan.stages[i].kind == StageKind::micro) micro[plan.stages[i].preparation] = i;
+  }
+  ASSERT_EQ(fit.size(), 2u);
+  const Stage& gg = plan.stages[fit["GG"]];
+  const double model = 3 + 2 * 0.5 * 2 / 3.0;
+  const Estimate before = CostModel(plan, p, f).remaining(fit["RL"]);
+  EXPECT_NEAR(before.seconds, model, 1e-9);
+  EXPECT_NEAR(before.model_seconds, model, 1e-9);
+  EXPECT_EQ(before.basis, "model");
+  fs::create_directories(f.path(gg));
+  f.record_duration(gg, {6, 12});
+  ASSERT_TRUE(f.duration(gg));
+  EXPECT_DOUBLE_EQ(f.duration(gg)->wall_seconds, 6);
+  EXPECT_EQ(CostModel(plan, p, f).stage_calibration(StageKind::fit).stages, 0) << "the GG fit is not done yet";
+  write_file(f.path(gg) + "/scan.csv", "alpha_deg\n0\n");
+  f.mark_done(gg);
+  const CostModel cost(plan, p, f);
+  EXPECT_NEAR(cost.stage_calibration(StageKind::fit).factor, 0.5, 1e-12);
+  const Estimate after = cost.remaining(fit["RL"]);
+  EXPECT_NEAR(after.seconds, 0.5 * model, 1e-9);
+  EXPECT_NEAR(after.model_seconds, model, 1e-9);
+  EXPECT_EQ(after.basis, "model x 0.50 (calibrated on 1 finished stage)");
+  EXPECT_EQ(cost.remaining(micro["RL"]).basis, "model");
+  EXPECT_EQ(cost.remaining(fit["GG"]).seconds, 0);
+  write_file(f.path(gg) + "/stage.seconds", "wall_seconds six\n");
+  EXPECT_FALSE(f.duration(gg));
+  EXPECT_EQ(CostModel(plan, p, f).stage_calibration(StageKind::fit).stages, 0);
 }
 
 // One run per output folder: while a run holds it, a second one is refused

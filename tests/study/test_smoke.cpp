@@ -72,6 +72,13 @@ end
   EXPECT_NE(first.find(", ETA "), std::string::npos) << first;
   EXPECT_NE(first.find("granular-study: 7/8 stages done, elapsed "), std::string::npos) << first;
   EXPECT_NE(first.find("granular-study: 8/8 stages done"), std::string::npos) << first;
+  // Every stage run records its wall seconds beside the model's estimate.
+  for (const char* area : {"critical", "ensembles", "fits", "micro", "modes"})
+    for (const auto& e : fs::directory_iterator(dir.file(std::string("out/") + area))) {
+      const std::string seconds = read_file(e.path().string() + "/stage.seconds");
+      EXPECT_EQ(seconds.rfind("wall_seconds ", 0), 0u) << e.path();
+      EXPECT_NE(seconds.find("\nmodelled_seconds "), std::string::npos) << e.path();
+    }
 
   // The fit table parses: two alphas, finite moduli with errors.
   const StudyParameters p = read_parameters(dir.file("out/study.prm"));

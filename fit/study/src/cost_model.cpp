@@ -57,8 +57,13 @@ double modes_seconds(int grains) {
 
 // One fit of an ensemble's theta profiles (the model's cost per angle at 3 theta).
 double fit_seconds(const std::string& model, const StudyParameters& p) {
-  const double per = model == "fem" ? 40 : model == "spectral" ? 0.5 : 2;
+  const double per = model == "fem" ? 40 : model == "spectral" ? 0.5 : 0.7;
   return per * double(p.theta.size()) / 3.0;
+}
+
+// The kinds whose work has no records of its own to calibrate on.
+bool calibrated_by_stages(StageKind k) {
+  return k == StageKind::critical || k == StageKind::fit || k == StageKind::jackknife || k == StageKind::micro;
 }
 
 // The median: one packing that waited on a loaded machine (a record of 1473 s
@@ -112,9 +117,32 @@ CostModel::CostModel(const StudyPlan& plan, const StudyParameters& p, const Stud
   }
   modes_calibration_snapshots_ = int(modes_ratio.size());
   if (modes_calibration_snapshots_ > 0) modes_calibration_ = median(modes_ratio);
+  std::map<StageKind, std::vector<double>> stage_ratios;
+  for (const Stage& s : plan.stages) {
+    if (!calibrated_by_stages(s.kind) || !folder.done(s)) continue;
+    if (const auto d = folder.duration(s)) stage_ratios[s.kind].push_back(d->wall_seconds / d->modelled_seconds);
+  }
+  for (const auto& [kind, ratios] : stage_ratios) stage_calibration_[kind] = {median(ratios), int(ratios.size())};
+}
+
+CostModel::StageCalibration CostModel::stage_calibration(StageKind kind) const {
+  const auto it = stage_calibration_.find(kind);
+  return it == stage_calibration_.end() ? StageCalibration{} : it->second;
 }
 
 Estimate CostModel::remaining(std::size_t i) const {
+  Estimate e = model(i);
+  const StageCalibration c = stage_calibration(plan_.stages[i].kind);
+  if (c.stages == 0 || e.seconds == 0) return e;
+  e.seconds *= c.factor;
+  char scale[80];
+  std::snprintf(scale, sizeof scale, " x %.2f (calibrated on %d finished stage%s)", c.factor, c.stages,
+                c.stages == 1 ? "" : "s");
+  e.basis += scale;
+  return e;
+}
+
+Estimate CostModel::model(std::size_t i) const {
   const Stage& s = plan_.stages[i];
   Estimate e;
   if (folder_.done(s)) return e;
@@ -196,6 +224,7 @@ Estimate CostModel::remaining(std::size_t i) const {
       break;
     }
   }
+  e.model_seconds = e.seconds;
   return e;
 }
 

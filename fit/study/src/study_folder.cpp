@@ -85,6 +85,23 @@ void StudyFolder::mark_done(const Stage& s) const {
   write_file_atomically(path(s) + "/stage.key", [&](std::ostream& out) { out << s.done_mark(); });
 }
 
+void StudyFolder::record_duration(const Stage& s, const StageDuration& d) const {
+  write_file_atomically(path(s) + "/stage.seconds", [&](std::ostream& out) {
+    out.precision(6);
+    out << "wall_seconds " << d.wall_seconds << "\nmodelled_seconds " << d.modelled_seconds << "\n";
+  });
+}
+
+std::optional<StudyFolder::StageDuration> StudyFolder::duration(const Stage& s) const {
+  std::istringstream in(read_all(path(s) + "/stage.seconds"));
+  std::string wall_key, modelled_key;
+  StageDuration d{};
+  if (!(in >> wall_key >> d.wall_seconds >> modelled_key >> d.modelled_seconds) || wall_key != "wall_seconds" ||
+      modelled_key != "modelled_seconds" || !(d.wall_seconds >= 0) || !(d.modelled_seconds > 0))
+    return std::nullopt;
+  return d;
+}
+
 int StudyFolder::finished_records(const Stage& e) const {
   return int(files_in(path(e) + "/realizations", "r", ".txt").size());
 }

@@ -214,6 +214,7 @@ int run_study(const RunRequest& r, std::ostream& out) {
     }
     if (s.kind == StageKind::fit) link_fit_inputs(s, plan, folder);
     out << "running (log " << folder.log_path(s) << ")" << std::endl;
+    const double modelled = CostModel(plan, p, folder).remaining(i).model_seconds;
     const auto ts = std::chrono::steady_clock::now();
     if (!inv.before.empty()) out << "  " << inv.note << std::endl;
     int status = 0;
@@ -232,6 +233,7 @@ int run_study(const RunRequest& r, std::ostream& out) {
           << last_lines(folder.log_path(s), 6);
       return 1;
     }
+    folder.record_duration(s, {secs, modelled});
     folder.mark_done(s);
     if (!folder.done(s)) {
       out << "  finished but its outputs are missing in " << folder.path(s) << "\n";

@@ -11,7 +11,8 @@
 //                 one coarse step (one bracket, inside the range)
 //   MD response   0.035 n s per packing (the unloaded reference) + 0.057 n s
 //                 each (theta x min(positions, 6) per packing)
-//   fit           per angle: spectral 0.5 s, spectral+fem 2 s, fem 40 s
+//   fit           per angle: spectral 0.5 s, spectral+fem 0.7 s (11 and 14 s
+//                 for the 10 angles x 5 theta of data/study/paper_mu10), fem 40 s
 //                 (at 3 theta, in proportion to their number); a jackknife
 //                 one fit per static packing of each angle (two at least),
 //                 or per group when fewer, and the packings of its sets
@@ -24,16 +25,22 @@
 //                 snapshots already analysed (the seconds their summary.csv
 //                 states: 39 to 60 s at 3600 grains, against 135 modelled)
 //   every program start with its figure: 3 s
+// The kinds without records of their own (critical scans, fits, jackknifes,
+// micro) are then scaled, kind by kind, by the median of wall / modelled
+// over the stages of the plan already finished with a recorded duration
+// (StudyFolder::duration).
 #pragma once
 
 #include "granular_study/study_folder.hpp"
 
+#include <map>
 #include <string>
 
 namespace granular::study {
 
 struct Estimate {
   double seconds = 0;
+  double model_seconds = 0;  // before the calibration on finished stages of the kind (what StageDuration records)
   std::string basis;  // "own records (12)", "model x 1.4 (calibrated on 30 records)", "model"
 };
 
@@ -46,6 +53,12 @@ public:
   double calibration() const { return calibration_; }
   int calibration_records() const { return calibration_records_; }
   double modes_calibration() const { return modes_calibration_; }
+  // The scale of a kind's estimates from its finished stages (1 and 0 stages when none).
+  struct StageCalibration {
+    double factor = 1;
+    int stages = 0;
+  };
+  StageCalibration stage_calibration(StageKind kind) const;
 
   // The model's seconds for one packing: preparation and `responses` MD responses.
   static double packing_seconds(const std::string& preparation, int grains, int responses);
@@ -59,6 +72,8 @@ private:
   double modes_calibration_ = 1;
   int modes_calibration_snapshots_ = 0;
   int parallel_ = 1;  // threads x MPI ranks
+  std::map<StageKind, StageCalibration> stage_calibration_;
+  Estimate model(std::size_t i) const;
 };
 
 // The number of ranks a launcher starts ("-np N", "-n N", "--np N"), else 1.

@@ -6,6 +6,7 @@
 
 #include "granular_study/study_plan.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,18 @@ public:
 
   bool done(const Stage& s) const;
   void mark_done(const Stage& s) const;
+
+  // The wall seconds a stage's program took in the run that finished it, and
+  // the cost model's uncalibrated estimate of that same work made when it
+  // started (stage.seconds, beside stage.key): the cost model calibrates the
+  // stages without records of their own (critical, fit, jackknife, micro) on
+  // their ratio.  Absent for a stage finished before it was recorded.
+  struct StageDuration {
+    double wall_seconds;
+    double modelled_seconds;
+  };
+  void record_duration(const Stage& s, const StageDuration& d) const;
+  std::optional<StageDuration> duration(const Stage& s) const;
 
   // Ensembles: finished realization records (also of an interrupted run), and
   // which of them are static, in realization order.
