@@ -49,6 +49,14 @@ void write_record(const StudyFolder& f, const Stage& e, int r, double wall, bool
   write_file(f.path(e) + name, s.str());
 }
 
+// The indices of a plan's stages of one kind, in run order.
+std::vector<std::size_t> stages_of(const StudyPlan& plan, StageKind kind) {
+  std::vector<std::size_t> v;
+  for (std::size_t i = 0; i < plan.stages.size(); ++i)
+    if (plan.stages[i].kind == kind) v.push_back(i);
+  return v;
+}
+
 }  // namespace
 
 TEST(StudyFolder, DoneNeedsTheMatchingKeyAndTheOutputs) {
@@ -168,10 +176,8 @@ TEST(StudyFolder, AJackknifeCostsOneFitPerStaticPackingOfEachAngle) {
   const std::size_t e0 = plan.ensemble_of("GG", 0), e10 = plan.ensemble_of("GG", 10);
   for (int r = 0; r < 4; ++r) write_record(f, plan.stages.at(e0), r, 10, r != 2, 8);
   for (int r = 0; r < 4; ++r) write_record(f, plan.stages.at(e10), r, 10, r == 0, 8);
-  std::size_t j = 0;
-  for (std::size_t i = 0; i < plan.stages.size(); ++i)
-    if (plan.stages[i].kind == StageKind::jackknife) j = i;
-  ASSERT_GT(j, 0u);
+  ASSERT_EQ(stages_of(plan, StageKind::jackknife).size(), 1u);
+  const std::size_t j = stages_of(plan, StageKind::jackknife)[0];
   const Estimate e = CostModel(plan, p, f).remaining(j);
   EXPECT_NEAR(e.seconds, 3 + 2 * 3 + 3 * 2 * 8 * 0.0016 * 0.2 + 3 * 0.5 * 2 / 3.0, 1e-9);
   EXPECT_EQ(e.basis, "model, 3 sets to fit");
@@ -184,9 +190,7 @@ TEST(StudyFolder, AJackknifeCostsOneFitPerStaticPackingOfEachAngle) {
   // fitted one's table is of 4 and is redone: the jackknife's folder changes).
   p.realizations = 6;
   const StudyPlan grown = plan_study(p);
-  std::size_t g = 0;
-  for (std::size_t i = 0; i < grown.stages.size(); ++i)
-    if (grown.stages[i].kind == StageKind::jackknife) g = i;
+  const std::size_t g = stages_of(grown, StageKind::jackknife).at(0);
   EXPECT_NEAR(CostModel(grown, p, f).remaining(g).seconds, 3 + 2 * (2 * 3 + 6 * 5 * 8 * 0.0016 * 0.2 + 6 * 0.5 * 2 / 3.0),
               1e-9);
   // 4 groups of the 6: 4 fits each, and 4 x 6 - 6 = 18 packings coarse-grained again.
@@ -206,9 +210,7 @@ TEST(StudyFolder, TheModesEstimateIsCalibratedOnTheSnapshotsAlreadyAnalysed) {
   p.modes_snapshots = 4;
   const StudyPlan plan = plan_study(p);
   const StudyFolder f(p.output_folder);
-  std::vector<std::size_t> modes;
-  for (std::size_t i = 0; i < plan.stages.size(); ++i)
-    if (plan.stages[i].kind == StageKind::modes) modes.push_back(i);
+  const std::vector<std::size_t> modes = stages_of(plan, StageKind::modes);
   ASSERT_EQ(modes.size(), 2u);
   const double model = 0.5 + 2.9 * 0.2 * 0.2 * 0.2;
   EXPECT_NEAR(CostModel(plan, p, f).remaining(modes[1]).seconds, 3 + 4 * model, 1e-9);
@@ -240,10 +242,8 @@ TEST(StudyFolder, FitEstimatesAreCalibratedOnTheFitsAlreadyRun) {
   const StudyPlan plan = plan_study(p);
   const StudyFolder f(p.output_folder);
   std::map<std::string, std::size_t> fit, micro;
-  for (std::size_t i = 0; i < plan.stages.size(); ++i) {
-    if (plan.stages[i].kind == StageKind::fit) fit[plan.stages[i].preparation] = i;
-    if (plan.stages[i].kind == StageKind::micro) micro[plan.stages[i].preparation] = i;
-  }
+  for (std::size_t i : stages_of(plan, StageKind::fit)) fit[plan.stages[i].preparation] = i;
+  for (std::size_t i : stages_of(plan, StageKind::micro)) micro[plan.stages[i].preparation] = i;
   ASSERT_EQ(fit.size(), 2u);
   const Stage& gg = plan.stages[fit["GG"]];
   const double model = 3 + 2 * 0.5 * 2 / 3.0;
