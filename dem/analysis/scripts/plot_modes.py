@@ -15,6 +15,12 @@ import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "fem", "io", "scripts"))
 from granular_tables import plt, read_table, save  # noqa: E402
+from matplotlib.ticker import FuncFormatter  # noqa: E402
+
+
+def mantissa(x):
+    """The leading digit of a positive tick value (3 for 0.03)."""
+    return round(x / 10 ** math.floor(math.log10(x)))
 
 
 def main(argv):
@@ -50,6 +56,8 @@ def main(argv):
     if with_response:
         axes[2].axhline(0.7, color="0.5", ls=":")
         axes[2].set_xscale("log")
+        # Within a decade matplotlib labels every minor tick, and they overlap: keep 2 and 5.
+        axes[2].xaxis.set_minor_formatter(FuncFormatter(lambda x, _: f"{x:g}" if mantissa(x) in (2, 5) else ""))
         axes[2].set_xlabel("omega / omega0")
         axes[2].set_ylabel("sum of c_i^2 below omega")
     if scan:
