@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 using namespace granular;
 
 TEST(CommandLine, ParsesOptionsListsAndPositionals) {
@@ -29,6 +31,35 @@ TEST(CommandLine, ParsesOptionsListsAndPositionals) {
   EXPECT_TRUE(cli.given("tau"));
   EXPECT_FALSE(cli.given("points"));
   EXPECT_EQ(cli.invocation(), "prog a.csv --tau -20 --theta -60,0,60 --model=spectral --verbose b.csv");
+}
+
+// The quoted line must split back into the same words: checked against
+// /bin/sh itself, which prints each word it received on its own line.
+TEST(CommandLine, InvocationIsALineTheShellSplitsBackIntoItsWords) {
+  const std::vector<std::string> words{"granular-study", "run", "--set", "DEM/mu = 0.1; ensembles/alpha GG = 0, 2",
+                                       "it's", "$HOME", "a*b", "", "--out=x y", "plain,1:2"};
+  const std::string line = shell_words(words);
+  EXPECT_EQ(line.rfind("granular-study run --set 'DEM/mu = 0.1; ensembles/alpha GG = 0, 2' 'it'\\''s' '$HOME' ", 0), 0u)
+      << line;
+  std::string expected;
+  for (std::size_t i = 1; i < words.size(); ++i) expected += "[" + words[i] + "]\n";
+  FILE* sh = popen(("sh -c 'printf \"[%s]\\n\" \"$@\"' " + line).c_str(), "r");
+  ASSERT_NE(sh, nullptr);
+  std::string printed;
+  for (int c; (c = std::fgetc(sh)) != EOF;) printed += static_cast<char>(c);
+  EXPECT_EQ(pclose(sh), 0);
+  EXPECT_EQ(printed, expected);
+
+  std::vector<const char*> argv;
+  for (const auto& w : words) argv.push_back(w.c_str());
+  std::string set, out;
+  std::vector<std::string> rest;
+  CommandLine cli("granular-study", "test");
+  cli.option("set", "overrides", set);
+  cli.option("out", "folder", out);
+  cli.positional("ARGS", "words", rest, 0);
+  ASSERT_TRUE(cli.parse(static_cast<int>(argv.size()), argv.data()));
+  EXPECT_EQ(cli.invocation(), line);
 }
 
 TEST(CommandLine, BadInputThrowsUsageError) {

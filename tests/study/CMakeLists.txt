@@ -5,6 +5,8 @@ endif()
 add_executable(test_study test_parameters.cpp test_plan.cpp test_folder.cpp test_report.cpp test_smoke.cpp)
 target_link_libraries(test_study PRIVATE granular_study GTest::gtest_main)
 target_compile_definitions(test_study PRIVATE GRANULAR_STUDY_EXE="$<TARGET_FILE:granular-study>"
+                                              GRANULAR_DEM_LAYER_EXE="$<TARGET_FILE:dem-layer>"
+                                              GRANULAR_ORTHOFIT_EXE="$<TARGET_FILE:orthofit>"
                                               GRANULAR_STUDY_PRESETS="${PROJECT_SOURCE_DIR}/fit/study/presets")
 add_dependencies(test_study granular-study)
 gtest_discover_tests(test_study DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -105,9 +105,16 @@ end
   EXPECT_EQ(c.header.at("coarse_alpha_deg"), "10:30:20");
   EXPECT_EQ(c.rows.size(), c.header.count("bracket_deg") ? 3u : 2u);
 
-  // Same command again: every stage skipped, no result file rewritten.
+  // Same command again, the programs taken from another folder: every stage
+  // skipped, no result file rewritten (study.prm included: it never keeps
+  // the bin dir, a path of one machine).
+  EXPECT_TRUE(p.bin_dir.empty());
+  fs::create_directories(dir.file("bin"));
+  fs::create_symlink(GRANULAR_DEM_LAYER_EXE, dir.file("bin/dem-layer"));
+  fs::create_symlink(GRANULAR_ORTHOFIT_EXE, dir.file("bin/orthofit"));
   const auto before = times_of_every_file(dir.file("out"));
-  ASSERT_EQ(run(cmd + " --quiet > " + dir.file("run2.txt") + " 2>&1"), 0) << read_file(dir.file("run2.txt"));
+  ASSERT_EQ(run(cmd + " --bin-dir " + dir.file("bin") + " --quiet > " + dir.file("run2.txt") + " 2>&1"), 0)
+      << read_file(dir.file("run2.txt"));
   const std::string second = read_file(dir.file("run2.txt"));
   EXPECT_NE(second.find("0 stages run, 8 already done"), std::string::npos) << second;
   EXPECT_EQ(second.find("granular-study: "), std::string::npos) << "--quiet prints no progress: " << second;

@@ -207,9 +207,21 @@ std::string CommandLine::usage() const {
   return out.str();
 }
 
+std::string shell_words(const std::vector<std::string>& words) {
+  std::string line;
+  for (const auto& w : words) {
+    const bool plain = !w.empty() && w.find_first_of(" \t\n'\"\\$`*?[{;&|<>()#~!") == std::string::npos;
+    std::string quoted = "'";
+    for (char c : w) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += (line.empty() ? "" : " ") + (plain ? w : quoted + "'");
+  }
+  return line;
+}
+
 bool CommandLine::parse(int argc, const char* const* argv) {
-  invocation_ = program_;
-  for (int i = 1; i < argc; ++i) invocation_ += std::string(" ") + argv[i];
+  std::vector<std::string> words{program_};
+  words.insert(words.end(), argv + std::min(argc, 1), argv + argc);
+  invocation_ = shell_words(words);
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {

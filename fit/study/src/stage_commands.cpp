@@ -32,17 +32,6 @@ Tools Tools::find(const std::string& bin_dir, const std::string& self_path) {
   return {pick("dem-layer", GRANULAR_STUDY_DEM_LAYER), pick("orthofit", GRANULAR_STUDY_ORTHOFIT)};
 }
 
-std::string command_text(const std::vector<std::string>& argv) {
-  std::string s;
-  for (const auto& a : argv) {
-    const bool plain = !a.empty() && a.find_first_of(" \t'\"\\$*?;&|<>()") == std::string::npos;
-    std::string q = "'";
-    for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    s += (s.empty() ? "" : " ") + (plain ? a : q + "'");
-  }
-  return s;
-}
-
 namespace {
 
 std::vector<std::string> launched(const StudyParameters& p, const std::string& program) {

@@ -6,6 +6,7 @@
 #include "granular_study/subprocess.hpp"
 
 #include "granular_io/atomic_file.hpp"
+#include "granular_io/command_line.hpp"
 #include "granular_io/progress.hpp"
 
 #include <chrono>
@@ -75,8 +76,7 @@ bool still_to_run(const Stage& s, const StudyParameters& p, const StudyFolder& f
 }
 
 // Wall time of every stage still to run, from a cost model calibrated on the records finished so far.
-double remaining_seconds(const StudyPlan& plan, const StudyParameters& p, const StudyFolder& f) {
-  const CostModel cost(plan, p, f);
+double remaining_seconds(const StudyPlan& plan, const StudyParameters& p, const StudyFolder& f, const CostModel& cost) {
   double total = 0;
   for (std::size_t i = 0; i < plan.stages.size(); ++i)
     if (still_to_run(plan.stages[i], p, f)) total += cost.remaining(i).seconds;
@@ -152,8 +152,8 @@ void print_plan(const RunRequest& r, std::ostream& out) {
     out << "\n  folder: " << folder.path(s) << "\n";
     if (!is_done) {
       if (!inv.note.empty()) out << "  note: " << inv.note << "\n";
-      if (!inv.before.empty()) out << "  first: " << command_text(inv.before) << "\n";
-      out << "  command: " << command_text(inv.argv) << "\n";
+      if (!inv.before.empty()) out << "  first: " << shell_words(inv.before) << "\n";
+      out << "  command: " << shell_words(inv.argv) << "\n";
     }
   }
   out << "\n" << done << " of " << plan.stages.size() << " stages done; estimated time of the rest: "
@@ -175,9 +175,12 @@ int run_study(const RunRequest& r, std::ostream& out) {
   const StudyFolder folder(p.output_folder);
   make_directories(p.output_folder + "/logs");
   const FolderLock lock(p.output_folder);
-  {  // the parameters of the last run, for `granular-study report`; rewritten only when they change
+  {  // the parameters of the last run, for `granular-study report` and reruns; rewritten only when they
+     // change. Without 'bin dir': a path of this machine, which a rerun elsewhere would not find.
+    StudyParameters kept = p;
+    kept.bin_dir.clear();
     std::ostringstream prm;
-    write_parameters(prm, p);
+    write_parameters(prm, kept);
     std::ifstream old(p.output_folder + "/study.prm");
     const std::string previous((std::istreambuf_iterator<char>(old)), std::istreambuf_iterator<char>());
     if (previous != prm.str())
@@ -188,9 +191,10 @@ int run_study(const RunRequest& r, std::ostream& out) {
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   int ran = 0, skipped = 0, waiting = 0;
   for (std::size_t i = 0; i < plan.stages.size(); ++i) {
+    const CostModel cost(plan, p, folder);  // recalibrated on every stage finished so far
     if (progress && i > 0)
       *progress << "granular-study: " << i << "/" << plan.stages.size() << " stages done, elapsed "
-                << format_duration(elapsed()) << ", ETA " << format_duration(remaining_seconds(plan, p, folder))
+                << format_duration(elapsed()) << ", ETA " << format_duration(remaining_seconds(plan, p, folder, cost))
                 << std::endl;
     const Stage& s = plan.stages[i];
     out << "[" << i + 1 << "/" << plan.stages.size() << "] " << stage_label(s) << ": ";
@@ -214,7 +218,7 @@ int run_study(const RunRequest& r, std::ostream& out) {
     }
     if (s.kind == StageKind::fit) link_fit_inputs(s, plan, folder);
     out << "running (log " << folder.log_path(s) << ")" << std::endl;
-    const double modelled = CostModel(plan, p, folder).remaining(i).model_seconds;
+    const double modelled = cost.remaining(i).model_seconds;
     const auto ts = std::chrono::steady_clock::now();
     if (!inv.before.empty()) out << "  " << inv.note << std::endl;
     int status = 0;
@@ -222,7 +226,7 @@ int run_study(const RunRequest& r, std::ostream& out) {
       if (argv->empty() || status != 0) continue;
       {
         std::ofstream log(folder.log_path(s), std::ios::app);
-        log << "$ " << command_text(*argv) << "\n";
+        log << "$ " << shell_words(*argv) << "\n";
       }
       const LogWatch watch(stage_label(s), folder.log_path(s), progress);
       status = run_program(*argv, argv == &inv.argv ? inv.env : decltype(inv.env){}, folder.log_path(s));

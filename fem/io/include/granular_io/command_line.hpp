@@ -36,7 +36,8 @@ public:
   // Throws UsageError with a one-line message for anything else wrong.
   bool parse(int argc, const char* const* argv);
   std::string usage() const;
-  // The invocation as typed, for output headers.
+  // The invocation, its words quoted where a POSIX shell would split or
+  // expand them, so a header's command can be pasted back into a shell.
   const std::string& invocation() const { return invocation_; }
   // Whether the user gave this option explicitly.
   bool given(const std::string& name) const;
@@ -55,6 +56,10 @@ private:
   std::size_t positional_min_ = 0;
   void add(Option o);
 };
+
+// The words as one line that a POSIX shell splits back into the same words:
+// a word with a blank or a shell metacharacter goes inside single quotes.
+std::string shell_words(const std::vector<std::string>& words);
 
 // Parses a finite double; throws UsageError naming what.
 double parse_number(const std::string& text, const std::string& what);

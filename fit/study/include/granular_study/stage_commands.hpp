@@ -33,7 +33,4 @@ struct Invocation {
 Invocation invocation_of(std::size_t i, const StudyPlan& plan, const StudyParameters& p, const Tools& tools,
                          const StudyFolder& folder);
 
-// A command as one line a shell would read back.
-std::string command_text(const std::vector<std::string>& argv);
-
 }  // namespace granular::study
