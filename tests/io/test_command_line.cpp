@@ -54,12 +54,19 @@ TEST(CommandLine, InvocationIsALineTheShellSplitsBackIntoItsWords) {
   for (const auto& w : words) argv.push_back(w.c_str());
   std::string set, out;
   std::vector<std::string> rest;
-  CommandLine cli("granular-study", "test");
+  CommandLine cli("granular-study", "test");  // a subcommand in the name stays as it is: see below
   cli.option("set", "overrides", set);
   cli.option("out", "folder", out);
   cli.positional("ARGS", "words", rest, 0);
   ASSERT_TRUE(cli.parse(static_cast<int>(argv.size()), argv.data()));
   EXPECT_EQ(cli.invocation(), line);
+
+  CommandLine sub("granular-study run", "test");
+  sub.option("set", "overrides", set);
+  sub.positional("PRM", "file", rest, 0);
+  const char* sub_argv[] = {"granular-study", "study.prm", "--set", "a = 1"};
+  ASSERT_TRUE(sub.parse(4, sub_argv));
+  EXPECT_EQ(sub.invocation(), "granular-study run study.prm --set 'a = 1'");
 }
 
 TEST(CommandLine, BadInputThrowsUsageError) {

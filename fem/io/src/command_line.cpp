@@ -219,9 +219,9 @@ std::string shell_words(const std::vector<std::string>& words) {
 }
 
 bool CommandLine::parse(int argc, const char* const* argv) {
-  std::vector<std::string> words{program_};
-  words.insert(words.end(), argv + std::min(argc, 1), argv + argc);
-  invocation_ = shell_words(words);
+  // The program's name stays as declared: it may name a subcommand ("dem-layer ensemble").
+  invocation_ = program_;
+  if (argc > 1) invocation_ += " " + shell_words(std::vector<std::string>(argv + 1, argv + argc));
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {

@@ -36,8 +36,9 @@ public:
   // Throws UsageError with a one-line message for anything else wrong.
   bool parse(int argc, const char* const* argv);
   std::string usage() const;
-  // The invocation, its words quoted where a POSIX shell would split or
-  // expand them, so a header's command can be pasted back into a shell.
+  // The invocation: the program's name, then the arguments quoted where a
+  // POSIX shell would split or expand them, so a header's command can be
+  // pasted back into a shell.
   const std::string& invocation() const { return invocation_; }
   // Whether the user gave this option explicitly.
   bool given(const std::string& name) const;
