@@ -7,11 +7,10 @@
 #include "dem_response/overload.hpp"
 #include "dem_core/preparation.hpp"
 #include "granular_io/command_line.hpp"
+#include "granular_io/stopwatch.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <iostream>
 #include <vector>
 
@@ -20,13 +19,6 @@ using namespace granular::dem;
 
 namespace {
 
-struct Clock {
-  std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();
-  std::clock_t cpu = std::clock();
-  double wall_s() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count(); }
-  double cpu_s() const { return double(std::clock() - cpu) / CLOCKS_PER_SEC; }
-};
-
 Preparation prepare(Protocol protocol, double kn, int grains, std::uint64_t seed) {
   PrepareOptions o;
   o.protocol = protocol;
@@ -34,7 +26,7 @@ Preparation prepare(Protocol protocol, double kn, int grains, std::uint64_t seed
   o.grains = grains;
   o.alpha_deg = 10;
   o.seed = seed;
-  const Clock c;
+  const Stopwatch c;
   Preparation p = prepare_layer(o);
   std::printf("prepare %s kn=%g N=%d: %s, wall %.2f s, cpu %.2f s, steps %ld deposition + %ld relaxation, "
               "simulated time %.1f sqrt(d/g), h = %.2f d, contacts/grain %.3f, max overlap %.4f d\n",
@@ -54,7 +46,7 @@ void step_cost(const Packing& layer, double kn, long steps, int reps) {
     Engine e(layer, {default_time_step(layer.law, lightest)});
     mobile = e.mobile_count();
     e.run(200);  // warm-up
-    const Clock c;
+    const Stopwatch c;
     e.run(steps);
     us.push_back(1e6 * c.cpu_s() / (double(mobile) * double(steps)));
   }
@@ -74,7 +66,7 @@ void response_cost(const Packing& layer) {
   for (ResponseMethod m : {ResponseMethod::md, ResponseMethod::linear}) {
     ResponseOptions o;
     o.method = m;
-    const Clock c;
+    const Stopwatch c;
     Packing ref = layer;
     if (m == ResponseMethod::md) {
       RelaxStatus st;

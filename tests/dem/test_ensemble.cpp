@@ -35,12 +35,14 @@ EnsembleOptions small_ensemble(const std::string& dir, int realizations, int thr
   return o;
 }
 
-// A record without its wall-clock time (the one thing two runs may not share).
+// A record without its timings and command (the things two runs may not share).
 std::string record_text(const std::string& path) {
   std::istringstream in(slurp(path));
   std::string line, out;
   while (std::getline(in, line))
-    if (line.rfind("# wall_seconds:", 0) != 0 && line.rfind("# command:", 0) != 0) out += line + "\n";
+    if (line.rfind("# wall_seconds:", 0) != 0 && line.rfind("# cpu_seconds:", 0) != 0 &&
+        line.rfind("# command:", 0) != 0)
+      out += line + "\n";
   return out;
 }
 
@@ -249,5 +251,32 @@ TEST(Record, ForcesAtEightDecimalsBaseOnceAndEarlierRecordsRead) {
     EXPECT_EQ(earlier.responses[i].dfy, rec.responses[i].dfy);
   }
   EXPECT_LT(slurp(path).size(), rows.size());
+  std::filesystem::remove_all(dir);
+}
+
+// A record states the CPU time of the thread that made it (the study's cost
+// model reads it: wall time carries the machine's load).  A thread cannot run
+// longer than it exists, so cpu <= wall (1 ms for the two clocks' reads).
+// Records of earlier builds, without it, still resume: it is no setting.
+TEST(Record, StatesTheCpuTimeOfItsThreadNoLongerThanItsWallTime) {
+  const std::string dir = fresh_dir("cpu");
+  run_ensemble(small_ensemble(dir, 2, 2));
+  for (const char* name : {"/realizations/r000000.txt", "/realizations/r000001.txt"}) {
+    const RealizationRecord rec = read_record(dir + name);
+    ASSERT_TRUE(rec.cpu_seconds.has_value()) << name;
+    EXPECT_GT(*rec.cpu_seconds, 0) << name;
+    EXPECT_LE(*rec.cpu_seconds, rec.wall_seconds + 1e-3) << name;
+  }
+  // r000000 as an earlier build wrote it.
+  const std::string r0 = dir + "/realizations/r000000.txt";
+  std::istringstream in(slurp(r0));
+  std::string line, earlier;
+  while (std::getline(in, line))
+    if (line.rfind("# cpu_seconds:", 0) != 0) earlier += line + "\n";
+  write_file_atomically(r0, [&](std::ostream& out) { out << earlier; });
+  EXPECT_FALSE(read_record(r0).cpu_seconds.has_value());
+  const EnsembleSummary grown = run_ensemble(small_ensemble(dir, 3, 1));
+  EXPECT_EQ(grown.resumed, 2);
+  EXPECT_EQ(slurp(r0), earlier);
   std::filesystem::remove_all(dir);
 }

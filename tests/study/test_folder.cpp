@@ -37,13 +37,16 @@ StudyParameters tiny(const std::string& out) {
   return p;
 }
 
-// A finished realization record as dem-layer writes it (header and end).
-void write_record(const StudyFolder& f, const Stage& e, int r, double wall, bool at_rest, int responses) {
+// A finished realization record as dem-layer writes it (header and end);
+// cpu < 0: a record of an earlier build, without cpu_seconds.
+void write_record(const StudyFolder& f, const Stage& e, int r, double wall, bool at_rest, int responses,
+                  double cpu = -1) {
   fs::create_directories(f.path(e) + "/realizations");
   char name[32];
   std::snprintf(name, sizeof name, "/realizations/r%06d.txt", r);
   std::ostringstream s;
   s << "# kind: dem-realization\n# status: " << (at_rest ? "static" : "flowing") << "\n# wall_seconds: " << wall << "\n";
+  if (cpu >= 0) s << "# cpu_seconds: " << cpu << "\n";
   for (int k = 0; k < responses; ++k) s << "response 60 1 2 1 100 0 0 0 ok\n";
   s << "end\n";
   write_file(f.path(e) + name, s.str());
@@ -96,7 +99,7 @@ TEST(StudyFolder, DryRunShowsStatesCommandsAndAnEstimateFromRecords) {
   write_record(f, e0, 0, 10, true, 8);
   const CostModel cost(plan, p, f);
   const Estimate est0 = cost.remaining(plan.ensemble_of("GG", 0));
-  EXPECT_EQ(est0.basis, "own records (1)");
+  EXPECT_EQ(est0.basis, "own records (1, wall time)");
   EXPECT_NEAR(est0.seconds, 3 + 1 * 10, 1e-9);  // program start + ceil(3 / 3) packings of 10 s
   // alpha = 10 has no record: the model scaled by measured / modelled on the alpha = 0 record.
   const double scale = 10 / CostModel::packing_seconds("GG", 200, 8);
@@ -159,6 +162,36 @@ TEST(StudyFolder, OnePackingThatWaitedDoesNotScaleTheEstimates) {
   // An even count takes the mean of the middle two: 10, 12, 14, 1000 -> 13.
   write_record(f, plan.stages.at(i0), 3, 14, true, 8);
   EXPECT_NEAR(CostModel(plan, p, f).remaining(i0).seconds, 3 + 4 * 13, 1e-9);
+}
+
+// Records that state their thread's CPU time are trusted over wall times,
+// which carry the load of the machine when they were made: the records of
+// earlier builds (wall only) then no longer count, in the ensemble's own
+// estimate nor in the calibration of the model for the others.
+TEST(StudyFolder, RecordsWithTheirCpuTimeSetTheEstimatesWithoutTheLoad) {
+  ScratchDir dir;
+  StudyParameters p = tiny(dir.path());
+  p.realizations = 8;
+  const StudyPlan plan = plan_study(p);
+  const StudyFolder f(p.output_folder);
+  const std::size_t i0 = plan.ensemble_of("GG", 0), i10 = plan.ensemble_of("GG", 10);
+  // alpha 0: two records of an earlier build made beside other runs (30, 40 s
+  // of wall), two new ones of 10 and 12 s of CPU (25 and 90 s of wall).
+  write_record(f, plan.stages.at(i0), 0, 30, true, 8);
+  write_record(f, plan.stages.at(i0), 1, 40, true, 8);
+  write_record(f, plan.stages.at(i0), 2, 25, true, 8, 10);
+  write_record(f, plan.stages.at(i0), 3, 90, true, 8, 12);
+  const CostModel cost(plan, p, f);
+  const Estimate own = cost.remaining(i0);
+  EXPECT_EQ(own.basis, "own records (2, CPU time)");
+  EXPECT_NEAR(own.seconds, 3 + 4 * 11, 1e-9);  // 4 packings left on one thread, median CPU 11 s
+  // alpha 10 has no record: the model scaled by the median of CPU / modelled.
+  const double scale = 11 / CostModel::packing_seconds("GG", 200, 8);
+  EXPECT_NEAR(cost.calibration(), scale, 1e-12);
+  EXPECT_EQ(cost.calibration_records(), 2);
+  EXPECT_NEAR(cost.remaining(i10).seconds, 3 + 8 * scale * CostModel::packing_seconds("GG", 200, 8), 1e-9);
+  EXPECT_NE(cost.remaining(i10).basis.find("calibrated on 2 records, CPU time"), std::string::npos)
+      << cost.remaining(i10).basis;
 }
 
 // The jackknife's estimate: one fit (spectral, 0.5 s per angle at 3 theta;

@@ -9,8 +9,8 @@
 #include "granular_io/atomic_file.hpp"
 #include "granular_io/header_lines.hpp"
 #include "granular_io/plot.hpp"
+#include "granular_io/stopwatch.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -30,7 +30,8 @@ namespace {
 // key is a setting (RealizationRecord::settings).
 const std::vector<std::string> record_keys{"kind",          "index",     "realization_seed", "status",
                                            "h",             "width",     "columns",          "positions",
-                                           "missing_positions", "wall_seconds", "command", "version"};
+                                           "missing_positions", "wall_seconds", "cpu_seconds",     "command",
+                                           "version"};
 
 }  // namespace
 
@@ -67,6 +68,7 @@ void write_record(const std::string& path, const RealizationRecord& r) {
   h.set("positions", r.positions);
   h.set("missing_positions", r.missing_positions);
   h.set("wall_seconds", r.wall_seconds);
+  if (r.cpu_seconds) h.set("cpu_seconds", *r.cpu_seconds);
   h.set("command", r.command);
   write_file_atomically(path, [&](std::ostream& out) {
     write_header_lines(out, h);
@@ -163,6 +165,7 @@ RealizationRecord read_record(const std::string& path, RecordUse use) {
     r.positions = std::stoi(key("positions"));
     r.missing_positions = std::stoi(key("missing_positions"));
     r.wall_seconds = std::stod(key("wall_seconds"));
+    if (h.has("cpu_seconds")) r.cpu_seconds = std::stod(h.get("cpu_seconds"));
     r.F0 = std::stod(key("F0_over_mg"));
     r.command = without_settings ? h.get_or("command", "") : key("command");
   } catch (const std::invalid_argument&) {
@@ -453,7 +456,7 @@ EnsembleSummary run_ensemble(const EnsembleOptions& o) {
       const auto old = finished.find(r);
       const bool again = old != finished.end();
       if (again && !(old->second.at_rest && derived.lacking(r))) return;
-      const auto t0 = std::chrono::steady_clock::now();
+      const Stopwatch clock;
       PrepareOptions po = o.prepare;
       po.seed = derive_seed(o.prepare.seed, std::uint64_t(r));
       po.progress = nullptr;
@@ -477,7 +480,8 @@ EnsembleSummary run_ensemble(const EnsembleOptions& o) {
       rec.command = o.command;
       rec.h = prep.h;
       rec.width = prep.packing.width;
-      rec.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      rec.wall_seconds = clock.wall_s();
+      rec.cpu_seconds = clock.cpu_s();
       derived.write(r, po, prep.packing, rec.at_rest);
       write_record(record_path(o.out_dir, r), rec);
       std::lock_guard<std::mutex> lock(progress_mutex);

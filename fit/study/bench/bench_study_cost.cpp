@@ -13,11 +13,10 @@
 #include "dem_core/random.hpp"
 #include "dem_response/ensemble.hpp"
 #include "granular_io/atomic_file.hpp"
+#include "granular_io/stopwatch.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <functional>
 #include <string>
 #include <vector>
@@ -26,21 +25,6 @@ using namespace granular;
 using namespace granular::dem;
 
 namespace {
-
-// CPU seconds of this thread and wall seconds since construction.
-struct Stopwatch {
-  double cpu0 = cpu(), wall0 = wall();
-  static double cpu() {
-    timespec t{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-  }
-  static double wall() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  }
-  double cpu_s() const { return cpu() - cpu0; }
-  double wall_s() const { return wall() - wall0; }
-};
 
 struct Phase {
   const char* name;
@@ -136,6 +120,7 @@ int main(int argc, char** argv) {
         rec.settings = ensemble_fingerprint(prepare, s);
         rec.command = cl.invocation();
         rec.wall_seconds = clock.wall_s();
+        rec.cpu_seconds = clock.cpu_s();
         char name[32];
         std::snprintf(name, sizeof name, "/realizations/r%06d.txt", r);
         write_record(dir + name, rec);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 namespace fs = std::filesystem;
 
@@ -74,6 +75,18 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
+// What a record's packing costs on a quiet machine.  Wall time carries the
+// load of the machine when the record was made (up to 2.5 times the CPU time
+// for records made beside other runs); the thread's CPU time does not.  So
+// when any of the records states its CPU time, only those count (a record
+// without it is skipped, nullopt), else the wall time of all.
+bool any_cpu(const std::vector<StudyFolder::RecordCost>& records) {
+  return std::any_of(records.begin(), records.end(), [](const auto& r) { return r.cpu_seconds.has_value(); });
+}
+std::optional<double> quiet_seconds(const StudyFolder::RecordCost& r, bool cpu) {
+  return cpu ? r.cpu_seconds : std::optional<double>(r.wall_seconds);
+}
+
 }  // namespace
 
 int launcher_ranks(const std::string& launcher) {
@@ -95,12 +108,17 @@ double CostModel::packing_seconds(const std::string& preparation, int grains, in
 CostModel::CostModel(const StudyPlan& plan, const StudyParameters& p, const StudyFolder& folder)
     : plan_(plan), p_(p), folder_(folder) {
   parallel_ = p.threads * launcher_ranks(p.launcher);
+  std::vector<std::pair<const Stage*, std::vector<StudyFolder::RecordCost>>> records;
+  for (const Stage& s : plan.stages)
+    if (s.kind == StageKind::ensemble) {
+      records.emplace_back(&s, folder.record_costs(s));
+      calibration_cpu_ = calibration_cpu_ || any_cpu(records.back().second);
+    }
   std::vector<double> measured_over_modelled;
-  for (const Stage& s : plan.stages) {
-    if (s.kind != StageKind::ensemble) continue;
-    for (const auto& r : folder.record_costs(s))
-      measured_over_modelled.push_back(r.wall_seconds / packing_seconds(s.preparation, p.grains, r.responses));
-  }
+  for (const auto& [s, costs] : records)
+    for (const auto& r : costs)
+      if (const auto t = quiet_seconds(r, calibration_cpu_))
+        measured_over_modelled.push_back(*t / packing_seconds(s->preparation, p.grains, r.responses));
   calibration_records_ = int(measured_over_modelled.size());
   if (calibration_records_ > 0) calibration_ = median(measured_over_modelled);
   // The modes model on the seconds (eigen-solve and response) that each analysed snapshot states.
@@ -147,7 +165,8 @@ Estimate CostModel::model(std::size_t i) const {
   Estimate e;
   if (folder_.done(s)) return e;
   char basis[96];
-  std::snprintf(basis, sizeof basis, "model x %.2f (calibrated on %d records)", calibration_, calibration_records_);
+  std::snprintf(basis, sizeof basis, "model x %.2f (calibrated on %d records, %s time)", calibration_,
+                calibration_records_, calibration_cpu_ ? "CPU" : "wall");
   e.basis = calibration_records_ > 0 ? basis : "model";
   const double n = p_.grains / 1000.0;
   // Packings prepared again for the micro samples or snapshots a micro or modes stage lacks.
@@ -159,9 +178,10 @@ Estimate CostModel::model(std::size_t i) const {
   const auto ensemble_packing = [&](const Stage& ens) {
     const auto own = folder_.record_costs(ens);
     if (!own.empty()) {
-      std::vector<double> wall;
-      for (const auto& r : own) wall.push_back(r.wall_seconds);
-      return median(wall);
+      std::vector<double> quiet;
+      for (const auto& r : own)
+        if (const auto t = quiet_seconds(r, any_cpu(own))) quiet.push_back(*t);
+      return median(quiet);
     }
     return calibration_ * packing_seconds(ens.preparation, p_.grains, responses_per_packing(p_));
   };
@@ -182,7 +202,11 @@ Estimate CostModel::model(std::size_t i) const {
     case StageKind::ensemble: {
       const int left = std::max(0, p_.realizations - folder_.finished_records(s));
       const auto own = folder_.record_costs(s);
-      if (!own.empty()) e.basis = "own records (" + std::to_string(own.size()) + ")";
+      if (!own.empty()) {
+        const bool cpu = any_cpu(own);
+        const auto n = std::count_if(own.begin(), own.end(), [&](const auto& r) { return quiet_seconds(r, cpu).has_value(); });
+        e.basis = "own records (" + std::to_string(n) + (cpu ? ", CPU time)" : ", wall time)");
+      }
       e.seconds = program_overhead + std::ceil(double(left) / parallel_) * ensemble_packing(s);
       break;
     }

@@ -137,7 +137,9 @@ std::vector<StudyFolder::RecordCost> StudyFolder::record_costs(const Stage& e) c
     int responses = 0;
     for (std::size_t at = text.find("\nresponse "); at != std::string::npos; at = text.find("\nresponse ", at + 1))
       ++responses;
-    v.push_back({std::stod(wall), responses, header_value(text, "status") == "static"});
+    const std::string cpu = header_value(text, "cpu_seconds");
+    v.push_back({std::stod(wall), cpu.empty() ? std::nullopt : std::optional<double>(std::stod(cpu)), responses,
+                 header_value(text, "status") == "static"});
   }
   return v;
 }

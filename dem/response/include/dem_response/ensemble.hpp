@@ -14,6 +14,7 @@
 #include "dem_response/profile_builder.hpp"
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,9 @@ struct RealizationRecord {
   Header settings;                      // the settings that made it (ensemble_fingerprint())
   std::string command;
   double wall_seconds = 0;
+  // CPU seconds of the thread that made it: its cost without the machine's
+  // load (wall_seconds carries it).  Absent in records of earlier builds.
+  std::optional<double> cpu_seconds;
 };
 // The base grains once (one line), then each response's force changes at 9
 // decimals (5e-10 F0, below the 1e-7 F0 the responses relax to): a 3600-grain

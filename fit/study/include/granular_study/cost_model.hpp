@@ -1,7 +1,10 @@
-// Estimated wall time of the stages still to run.  Ensembles are calibrated
-// from the wall_seconds of finished realization records: an ensemble with
-// records of its own uses their median; otherwise the model below is scaled
-// by the median of measured / modelled over every record of the study.  The model (CPU
+// Estimated wall time of the stages still to run, on a machine otherwise idle
+// (threads x ranks no more than its cores).  Ensembles are calibrated from
+// the finished realization records, by the CPU seconds of the thread that
+// made each where records state them (else their wall seconds, which carry
+// the machine's load when they were made): an ensemble with records of its
+// own uses their median; otherwise the model below is scaled by the median of
+// measured / modelled over every record of the study.  The model (CPU
 // seconds of one core, bench_study_cost at 3600 grains, alpha 10, default
 // DEM settings; N grains, n = N / 1000):
 //   preparation   GG 5.3 n^1.5 s, RL 5.0 n^1.5 s (+ 0.1 s), more than half of
@@ -41,7 +44,7 @@ namespace granular::study {
 struct Estimate {
   double seconds = 0;
   double model_seconds = 0;  // before the calibration on finished stages of the kind (what StageDuration records)
-  std::string basis;  // "own records (12)", "model x 1.4 (calibrated on 30 records)", "model"
+  std::string basis;  // "own records (12, CPU time)", "model x 1.4 (calibrated on 30 records, CPU time)", "model"
 };
 
 class CostModel {
@@ -69,6 +72,7 @@ private:
   const StudyFolder& folder_;
   double calibration_ = 1;
   int calibration_records_ = 0;
+  bool calibration_cpu_ = false;  // on the records' CPU seconds (else their wall seconds)
   double modes_calibration_ = 1;
   int modes_calibration_snapshots_ = 0;
   int parallel_ = 1;  // threads x MPI ranks

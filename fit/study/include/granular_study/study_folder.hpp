@@ -48,10 +48,12 @@ public:
   std::vector<std::string> analysis_inputs(const Stage& analysis, const Stage& ensemble, int snapshot_count) const;
   static int missing_inputs(const std::vector<std::string>& files);
   bool has_profiles(const Stage& ensemble) const;
-  // The wall_seconds of every finished record (cost calibration) and the
-  // number of responses in each.
+  // The wall_seconds of every finished record (cost calibration), its
+  // thread's cpu_seconds where the record states them (dem-layer since
+  // 2026-12-24), and the number of responses in each.
   struct RecordCost {
     double wall_seconds;
+    std::optional<double> cpu_seconds;
     int responses;
     bool at_rest;
   };
