@@ -101,6 +101,7 @@ TEST(StudyFolder, DryRunShowsStatesCommandsAndAnEstimateFromRecords) {
   const Estimate est0 = cost.remaining(plan.ensemble_of("GG", 0));
   EXPECT_EQ(est0.basis, "own records (1, wall time)");
   EXPECT_NEAR(est0.seconds, 3 + 1 * 10, 1e-9);  // program start + ceil(3 / 3) packings of 10 s
+  EXPECT_FALSE(cost.calibration_on_cpu_time());  // the record states no CPU time
   // alpha = 10 has no record: the model scaled by measured / modelled on the alpha = 0 record.
   const double scale = 10 / CostModel::packing_seconds("GG", 200, 8);
   EXPECT_NEAR(cost.calibration(), scale, 1e-12);
@@ -189,6 +190,7 @@ TEST(StudyFolder, RecordsWithTheirCpuTimeSetTheEstimatesWithoutTheLoad) {
   const double scale = 11 / CostModel::packing_seconds("GG", 200, 8);
   EXPECT_NEAR(cost.calibration(), scale, 1e-12);
   EXPECT_EQ(cost.calibration_records(), 2);
+  EXPECT_TRUE(cost.calibration_on_cpu_time());
   EXPECT_NEAR(cost.remaining(i10).seconds, 3 + 8 * scale * CostModel::packing_seconds("GG", 200, 8), 1e-9);
   EXPECT_NE(cost.remaining(i10).basis.find("calibrated on 2 records, CPU time"), std::string::npos)
       << cost.remaining(i10).basis;

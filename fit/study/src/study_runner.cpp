@@ -159,7 +159,8 @@ void print_plan(const RunRequest& r, std::ostream& out) {
   out << "\n" << done << " of " << plan.stages.size() << " stages done; estimated time of the rest: "
       << duration_text(total) << " (wall, " << p.threads * launcher_ranks(p.launcher) << " packings at once";
   if (cost.calibration_records() > 0)
-    out << "; DEM model scaled by " << cost.calibration() << " from " << cost.calibration_records() << " records";
+    out << "; DEM model scaled by " << cost.calibration() << " from " << cost.calibration_records() << " records, "
+        << (cost.calibration_on_cpu_time() ? "CPU" : "wall") << " time";
   else
     out << "; DEM from the cost model, no finished record to calibrate it";
   out << "), then the report\n";

@@ -55,6 +55,7 @@ public:
   Estimate remaining(std::size_t i) const;
   double calibration() const { return calibration_; }
   int calibration_records() const { return calibration_records_; }
+  bool calibration_on_cpu_time() const { return calibration_cpu_; }
   double modes_calibration() const { return modes_calibration_; }
   // The scale of a kind's estimates from its finished stages (1 and 0 stages when none).
   struct StageCalibration {
