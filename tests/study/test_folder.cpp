@@ -23,14 +23,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-StudyParameters tiny(const std::string& out) {
+StudyParameters tiny(const std::string& out, int realizations = 4) {
   StudyParameters p;
   p.output_folder = out;
   p.preparations = {"GG"};
   p.grains = 200;
   p.alpha = {{"GG", {0, 10}}};
   p.theta = {-60, 60};
-  p.realizations = 4;
+  p.realizations = realizations;
   p.positions = 4;
   p.threads = 1;
   p.fit_models = {"spectral"};
@@ -59,6 +59,15 @@ std::vector<std::size_t> stages_of(const StudyPlan& plan, StageKind kind) {
     if (plan.stages[i].kind == kind) v.push_back(i);
   return v;
 }
+
+// A tiny study in a scratch folder, its plan and its folder.
+struct TinyStudy {
+  ScratchDir dir;
+  StudyParameters p;
+  StudyPlan plan;
+  StudyFolder f;
+  explicit TinyStudy(int realizations) : p(tiny(dir.path(), realizations)), plan(plan_study(p)), f(p.output_folder) {}
+};
 
 }  // namespace
 
@@ -148,11 +157,8 @@ TEST(StudyFolder, DryRunShowsStatesCommandsAndAnEstimateFromRecords) {
 }
 
 TEST(StudyFolder, OnePackingThatWaitedDoesNotScaleTheEstimates) {
-  ScratchDir dir;
-  StudyParameters p = tiny(dir.path());
-  p.realizations = 8;
-  const StudyPlan plan = plan_study(p);
-  const StudyFolder f(p.output_folder);
+  const TinyStudy study(8);
+  const auto& [dir, p, plan, f] = study;
   const std::size_t i0 = plan.ensemble_of("GG", 0);
   // Records of 10, 12 and 1000 s (the last one waited on a loaded machine): the median is 12.
   for (const auto& [r, wall] : std::vector<std::pair<int, double>>{{0, 10}, {1, 1000}, {2, 12}})
@@ -170,11 +176,8 @@ TEST(StudyFolder, OnePackingThatWaitedDoesNotScaleTheEstimates) {
 // earlier builds (wall only) then no longer count, in the ensemble's own
 // estimate nor in the calibration of the model for the others.
 TEST(StudyFolder, RecordsWithTheirCpuTimeSetTheEstimatesWithoutTheLoad) {
-  ScratchDir dir;
-  StudyParameters p = tiny(dir.path());
-  p.realizations = 8;
-  const StudyPlan plan = plan_study(p);
-  const StudyFolder f(p.output_folder);
+  const TinyStudy study(8);
+  const auto& [dir, p, plan, f] = study;
   const std::size_t i0 = plan.ensemble_of("GG", 0), i10 = plan.ensemble_of("GG", 10);
   // alpha 0: two records of an earlier build made beside other runs (30, 40 s
   // of wall), two new ones of 10 and 12 s of CPU (25 and 90 s of wall).
