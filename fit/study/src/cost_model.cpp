@@ -175,16 +175,6 @@ Estimate CostModel::model(std::size_t i) const {
     const int missing = StudyFolder::missing_inputs(folder_.analysis_inputs(m, ens, p_.modes_snapshots));
     return missing * calibration_ * preparation_seconds(ens.preparation, p_.grains) / parallel_;
   };
-  const auto ensemble_packing = [&](const Stage& ens) {
-    const auto own = folder_.record_costs(ens);
-    if (!own.empty()) {
-      std::vector<double> quiet;
-      for (const auto& r : own)
-        if (const auto t = quiet_seconds(r, any_cpu(own))) quiet.push_back(*t);
-      return median(quiet);
-    }
-    return calibration_ * packing_seconds(ens.preparation, p_.grains, responses_per_packing(p_));
-  };
   switch (s.kind) {
     case StageKind::critical: {
       const ScanAngles angles = critical_scan_angles(p_);
@@ -201,13 +191,18 @@ Estimate CostModel::model(std::size_t i) const {
     }
     case StageKind::ensemble: {
       const int left = std::max(0, p_.realizations - folder_.finished_records(s));
+      // One packing: the median of the ensemble's own records, else the calibrated model.
+      double packing = calibration_ * packing_seconds(s.preparation, p_.grains, responses_per_packing(p_));
       const auto own = folder_.record_costs(s);
       if (!own.empty()) {
         const bool cpu = any_cpu(own);
-        const auto n = std::count_if(own.begin(), own.end(), [&](const auto& r) { return quiet_seconds(r, cpu).has_value(); });
-        e.basis = "own records (" + std::to_string(n) + (cpu ? ", CPU time)" : ", wall time)");
+        std::vector<double> quiet;
+        for (const auto& r : own)
+          if (const auto t = quiet_seconds(r, cpu)) quiet.push_back(*t);
+        packing = median(quiet);
+        e.basis = "own records (" + std::to_string(quiet.size()) + (cpu ? ", CPU time)" : ", wall time)");
       }
-      e.seconds = program_overhead + std::ceil(double(left) / parallel_) * ensemble_packing(s);
+      e.seconds = program_overhead + std::ceil(double(left) / parallel_) * packing;
       break;
     }
     case StageKind::fit:
