@@ -17,3 +17,10 @@ if(GRANULAR_PYTHON)
                    ${PROJECT_SOURCE_DIR}/fit/study/scripts/jackknife_fits.py $<TARGET_FILE:dem-layer> $<TARGET_FILE:orthofit>)
   set_tests_properties(study.JackknifeFitsScript PROPERTIES TIMEOUT 300)
 endif()
+# fit/study/scripts/position_correlation.py on a tiny ensemble of its own.
+if(GRANULAR_PYTHON)
+  add_test(NAME study.PositionCorrelationScript
+           COMMAND ${GRANULAR_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_position_correlation.py
+                   ${PROJECT_SOURCE_DIR}/fit/study/scripts/position_correlation.py $<TARGET_FILE:dem-layer>)
+  set_tests_properties(study.PositionCorrelationScript PROPERTIES TIMEOUT 300)
+endif()

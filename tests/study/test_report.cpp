@@ -33,10 +33,10 @@ StudyParameters tiny(const std::string& out, double mu, const std::string& dem_o
   return p;
 }
 
-// A study folder whose only done stage is its GG fit: G/E1 and E2/E1 go from
-// `first` at alpha 0 to `first / drop` at alpha 10, each with a 2.5 % error;
-// tau is `tau` (+- 1 deg) at every alpha.
-void fitted_study(const StudyParameters& p, double first, double drop, double tau = 90) {
+// A study folder whose only done stages are its fits: G/E1 and E2/E1 go from
+// `first` at alpha 0 to `first / drop` at alpha 10 (`rl_drop` for RL, the
+// same when 0), each with a 2.5 % error; tau is `tau` (+- 1 deg) at every alpha.
+void fitted_study(const StudyParameters& p, double first, double drop, double tau = 90, double rl_drop = 0) {
   const StudyPlan plan = plan_study(p);
   const StudyFolder f(p.output_folder);
   fs::create_directories(p.output_folder);
@@ -50,9 +50,10 @@ void fitted_study(const StudyParameters& p, double first, double drop, double ta
     t << "# kind: orthofit-scan\n"
          "alpha_deg,preparation,G_over_E1,G_over_E1_err,E2_over_E1,E2_over_E1_err,nu21,nu21_err,tau_deg,tau_deg_err,"
          "chi2_per_dof,n_points\n";
+    const double d = s.preparation == "RL" && rl_drop > 0 ? rl_drop : drop;
     for (const double alpha : {0.0, 10.0}) {
-      const double v = alpha == 0 ? first : first / drop;
-      t << alpha << ",GG," << v << "," << 0.025 * v << "," << v << "," << 0.025 * v << ",0.3,0.01," << tau
+      const double v = alpha == 0 ? first : first / d;
+      t << alpha << "," << s.preparation << "," << v << "," << 0.025 * v << "," << v << "," << 0.025 * v << ",0.3,0.01," << tau
         << ",1,1.2,100\n";
     }
     write_file(f.path(s) + "/scan.csv", t.str());
@@ -112,6 +113,32 @@ TEST(StudyReport, TauAtZeroTiltIsComparedAsTheStiffAxisDirection) {
   EXPECT_EQ(tau_verdict(-87), "agrees: -87.0 ± 1.0 deg: the stiff axis along t, 0.0 deg from the paper's");
   EXPECT_EQ(tau_verdict(0), "differs: 0.0 ± 1.0 deg: the stiff axis along n, 87.0 deg from the paper's");
   EXPECT_EQ(tau_verdict(-0.01), "differs: 0.0 ± 1.0 deg: the stiff axis along n, 87.0 deg from the paper's");
+}
+
+// "A weaker drop than GG" (RL) is decided only by more than two combined
+// errors.  G/E1 0.4 -> 0.4 / drop with 2.5 % errors at both ends: the drop's
+// error is drop x sqrt(2) x 0.025, so GG's 2 +- 0.0707 against RL's 1.25 +-
+// 0.0442 is 0.750 +- 0.083 (agrees), against 1.95 +- 0.0689 is 0.050 +- 0.099
+// (within errors) and against 2.3 +- 0.0813 is -0.30 +- 0.11 (differs).
+TEST(StudyReport, TheWeakerDropOfRlIsDecidedBeyondTwoErrors) {
+  ScratchDir dir;
+  const auto rl_verdict = [&](double rl_drop) {
+    StudyParameters p = tiny(dir.file("rl" + std::to_string(rl_drop)), 0.5, "");
+    p.preparations = {"GG", "RL"};
+    p.alpha["RL"] = {0, 10};
+    fitted_study(p, 0.4, 2, 90, rl_drop);
+    for (const Comparison& c : compare_with_paper(p, plan_study(p), StudyFolder(p.output_folder)))
+      if (c.statement == "G/E1 drops from small alpha to near alpha_c and stays finite (RL)")
+        return c.verdict + ": " + c.measured;
+    return std::string("no RL statement");
+  };
+  EXPECT_EQ(rl_verdict(1.25), "agrees: ratio 1.250 ± 0.044 between alpha = 0 and 10 deg; last 0.3200 ± 0.0080; "
+                              "GG 2.000 ± 0.071, GG - RL 0.750 ± 0.083");
+  EXPECT_EQ(rl_verdict(1.95), "within errors: ratio 1.950 ± 0.069 between alpha = 0 and 10 deg; last 0.2051 ± "
+                              "0.0051; GG 2.000 ± 0.071, GG - RL 0.050 ± 0.099");
+  EXPECT_EQ(rl_verdict(2.3), "differs: ratio 2.300 ± 0.081 between alpha = 0 and 10 deg; last 0.1739 ± 0.0043; "
+                             "GG 2.000 ± 0.071, GG - RL -0.30 ± 0.11");
+  EXPECT_EQ(rl_verdict(0.9).substr(0, 8), "differs:");  // a rise is no drop, whatever GG does
 }
 
 // The jackknife section: what to set while the study has no jackknife stage

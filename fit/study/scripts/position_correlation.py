@@ -31,6 +31,8 @@ import os
 import random
 import sys
 
+import numpy as np
+
 
 def read_record(path):
     """(header dict, [response dicts]) of one realization record."""
@@ -58,13 +60,14 @@ def read_record(path):
             continue
         if w[0] != "response":
             sys.exit(f"{path}: bad response line '{line}'")
-        r = {"theta": float(w[1]), "load_t": float(w[2]), "ok": w[4] == "1", "base": []}
+        r = {"theta": float(w[1]), "load_t": float(w[2]), "ok": w[4] == "1"}
         if r["ok"]:
-            for k in range(int(w[8])):
-                row = [float(x) for x in lines[i].split()]
-                t, dfx, dfy = (base[k], *row) if base is not None else row
-                r["base"].append((t, dfx, dfy))
-                i += 1
+            n = int(w[8])
+            rows = np.array([lines[k].split() for k in range(i, i + n)], dtype=float).reshape(n, -1)
+            i += n
+            # rows are (dfx, dfy) with the base line, (t, dfx, dfy) in records of earlier builds
+            r["t"] = np.array(base[:n]) if base is not None else rows[:, 0]
+            r["dfy"] = rows[:, -1]
         responses.append(r)
     if not complete:
         sys.exit(f"{path}: incomplete record")
@@ -86,25 +89,25 @@ def grid_of(width, h, spacing):
     return [-0.5 * period + i * period / n for i in range(n)], period
 
 
-def kernel_shape(period, sigma):
-    return lambda d: sum(math.exp(-0.5 * (d + m * period) ** 2 / sigma**2) for m in (-1, 0, 1))
+def remainder(x, period):
+    """IEEE remainder of x by period, elementwise (math.remainder: the quotient rounded half to even)."""
+    return x - period * np.round(x / period)
 
 
-def sigma_nn(response, grid, period, h, width, sigma, points, total):
-    """sigma_nn h / F0 of one response at the grid points `points`
+def kernel_shape(d, period, sigma):
+    """Unnormalised periodic Gaussian at the offsets d (the nearest images)."""
+    return sum(np.exp(-0.5 * (d + m * period) ** 2 / sigma**2) for m in (-1, 0, 1))
+
+
+def sigma_nn(response, at, period, h, width, sigma, total):
+    """sigma_nn h / F0 of one response at the grid values `at`, t / h
     (CoarseGrainingKernel::density, Gaussian; sigma = w / h).  The kernel's
     normalisation on the grid (`total`, the same for every x while the grid
     step is far below sigma) is kept, so the numbers agree to rounding; images
     beyond the nearest ones weigh exp(-(period / sigma)^2 / 2), nothing."""
-    n = len(grid)
-    dt = period / n
-    shape = kernel_shape(period, sigma)
-    out = [0.0] * len(points)
-    for t, _, dfy in response["base"]:
-        x = math.remainder(t - response["load_t"], width) / h
-        for j, i in enumerate(points):
-            out[j] += -dfy * shape(math.remainder(grid[i] - x, period)) / (total * dt)
-    return out
+    x = remainder(response["t"] - response["load_t"], width) / h
+    weights = kernel_shape(remainder(at[:, None] - x[None, :], period), period, sigma)
+    return -(weights @ response["dfy"]) / total
 
 
 def anova(groups):
@@ -134,21 +137,52 @@ def pooled_rho(table, picks):
     return b / (b + w)
 
 
-def check_against_profiles(folder, theta, grid, per_packing):
+def check_against_profiles(folder, theta, per_packing):
     """Mean over packings and standard error over packings, against profile_theta*.csv."""
     path = os.path.join(folder, "profile_theta%+04d.csv" % round(theta))
     if not os.path.exists(path):
         return f"{path}: missing"
-    rows = [l.split(",") for l in open(path) if l and l[0] not in "#t"]
-    P = len(per_packing)
-    peak = max(abs(float(r[1])) for r in rows)
-    worst = 0.0
-    for i, r in enumerate(rows):
-        m = [sum(p[i] for p in pk) / len(pk) for pk in per_packing]
-        mean = sum(m) / P
-        err = math.sqrt(sum((x - mean) ** 2 for x in m) / (P - 1) / P)
-        worst = max(worst, abs(mean - float(r[1])) / peak, abs(err - float(r[2])) / peak)
-    return worst
+    rows = np.array([l.split(",")[:3] for l in open(path) if l and l[0] not in "#t"], dtype=float)
+    m = np.array([np.mean(pk, axis=0) for pk in per_packing])  # each packing's mean over its positions
+    mean, err = m.mean(axis=0), m.std(axis=0, ddof=1) / math.sqrt(len(m))
+    peak = np.abs(rows[:, 1]).max()
+    return max(np.abs(mean - rows[:, 1]).max(), np.abs(err - rows[:, 2]).max()) / peak
+
+
+def analyse(folder, w, spacing, check):
+    """The peak statistics of one ensemble folder: (rows, positions that fit
+    the layer, worst difference from its profile CSVs or None), one row per
+    theta: theta, P packings, K mean positions per packing, t_peak (t / h),
+    mean, s_b^2, s_w^2, se = the standard error of the mean over P packings of
+    K positions, and groups (each packing's values at the peak)."""
+    records = read_ensemble(folder)
+    h = sum(float(hd["h"]) for hd, _ in records) / len(records)
+    width = float(records[0][0]["width"])
+    grid, period = grid_of(width, h, spacing)
+    grid = np.array(grid)
+    # the normalisation times the grid step, so that the sum rule holds on the grid
+    total = kernel_shape(remainder(grid, period), period, w / h).sum() * period / len(grid)
+    # every grid point for the check, else those within h of the load (the peak is there)
+    points = np.arange(len(grid)) if check else np.flatnonzero(np.abs(grid) <= 1.0)
+    rows, worst = [], 0.0 if check else None
+    for theta in sorted({r["theta"] for _, rs in records for r in rs}):
+        # one list per packing, empty when none of its responses at theta was accepted
+        per_packing = [[sigma_nn(r, grid[points], period, h, width, w / h, total)
+                        for r in rs if r["ok"] and r["theta"] == theta] for _, rs in records]
+        if check:
+            c = check_against_profiles(folder, theta, [pk for pk in per_packing if pk])
+            if isinstance(c, str):
+                sys.exit(c)
+            worst = max(worst, c)
+        mean_profile = np.mean([np.mean(pk, axis=0) for pk in per_packing if pk], axis=0)
+        jpk = int(np.argmax(mean_profile))
+        groups = [[float(p[jpk]) for p in pk] for pk in per_packing]
+        mean, sb2, sw2 = anova(groups)
+        P = sum(1 for g in groups if g)
+        K = sum(len(g) for g in groups) / P
+        rows.append({"theta": theta, "P": P, "K": K, "t_peak": float(grid[points[jpk]]), "mean": mean,
+                     "sb2": sb2, "sw2": sw2, "se": math.sqrt((max(sb2, 0) + sw2 / K) / P), "groups": groups})
+    return rows, max(1, int(width // h)), worst
 
 
 def main():
@@ -164,43 +198,21 @@ def main():
     ap.add_argument("--check", action="store_true", help="compare with the folder's profile CSVs")
     a = ap.parse_args()
 
-    rng = random.Random(1)
     print("folder theta P K t_peak mean s_w s_b^2 rho se(P,K)")
-    rows, worst_check, most_positions = [], 0.0, 1000
+    table, at_zero, worst_check, most_positions = [], [], 0.0, 1000
     for folder in a.folders:
-        records = read_ensemble(folder)
-        h = sum(float(hd["h"]) for hd, _ in records) / len(records)
-        width = float(records[0][0]["width"])
-        most_positions = min(most_positions, max(1, int(width // h)))
-        grid, period = grid_of(width, h, a.spacing)
-        shape = kernel_shape(period, a.w / h)
-        total = sum(shape(math.remainder(g, period)) for g in grid)
-        # every grid point for the check, else those within h of the load (the peak is there)
-        points = [i for i, g in enumerate(grid) if a.check or abs(g) <= 1.0]
-        thetas = sorted({r["theta"] for _, rs in records for r in rs})
-        for theta in thetas:
-            # one list per packing, empty when none of its responses at theta was accepted
-            per_packing = [[sigma_nn(r, grid, period, h, width, a.w / h, points, total)
-                            for r in rs if r["ok"] and r["theta"] == theta] for _, rs in records]
-            if a.check:
-                c = check_against_profiles(folder, theta, grid, [pk for pk in per_packing if pk])
-                if isinstance(c, str):
-                    sys.exit(c)
-                worst_check = max(worst_check, c)
-            used = [pk for pk in per_packing if pk]
-            mean_profile = [sum(sum(p[j] for p in pk) / len(pk) for pk in used) / len(used)
-                            for j in range(len(points))]
-            jpk = max(range(len(points)), key=lambda j: mean_profile[j])
-            groups = [[p[jpk] for p in pk] for pk in per_packing]
-            mean, sb2, sw2 = anova(groups)
-            P = sum(1 for g in groups if g)
-            K = sum(len(g) for g in groups) / P
-            se = math.sqrt((max(sb2, 0) + sw2 / K) / P)
-            rows.append((folder, theta, sb2, sw2, groups))
-            print(f"{os.path.basename(os.path.normpath(folder))} {theta:+.0f} {P} {K:.2f} {grid[points[jpk]]:+.3f} "
-                  f"{mean:.4f} {math.sqrt(sw2):.4f} {sb2:+.2e} {sb2 / (sb2 + sw2):+.3f} {se:.4f}")
+        rows, positions, worst = analyse(folder, a.w, a.spacing, a.check)
+        most_positions = min(most_positions, positions)
+        worst_check = max(worst_check, worst or 0.0)
+        for r in rows:
+            table.append((folder, r["groups"]))
+            if r["theta"] == 0:
+                at_zero.append(r["sw2"])
+            print(f"{os.path.basename(os.path.normpath(folder))} {r['theta']:+.0f} {r['P']} {r['K']:.2f} "
+                  f"{r['t_peak']:+.3f} {r['mean']:.4f} {math.sqrt(r['sw2']):.4f} {r['sb2']:+.2e} "
+                  f"{r['sb2'] / (r['sb2'] + r['sw2']):+.3f} {r['se']:.4f}")
 
-    table = [(folder, groups) for folder, _, _, _, groups in rows]
+    rng = random.Random(1)
     sizes = {folder: len(groups) for folder, groups in table}
     rho = pooled_rho(table, {f: range(n) for f, n in sizes.items()})
     boot = [pooled_rho(table, {f: [rng.randrange(n) for _ in range(n)] for f, n in sizes.items()})
@@ -208,8 +220,7 @@ def main():
     bm = sum(boot) / len(boot)
     rho_err = math.sqrt(sum((x - bm) ** 2 for x in boot) / (len(boot) - 1))
     # The design uses theta = 0, the highest peak, at the angle where it scatters most.
-    at_zero = [r for r in rows if r[1] == 0] or rows
-    sw2 = max(r[3] for r in at_zero)
+    sw2 = max(at_zero or [anova(g)[2] for _, g in table])
     sb2 = max(0.0, rho) / (1 - max(0.0, rho)) * sw2
     print(f"\npooled intra-packing correlation rho = {rho:.3f} +- {rho_err:.3f} (sum of s_b^2 over sum of s_b^2 + s_w^2, "
           f"{len(rows)} (folder, theta); error: {a.bootstrap} bootstrap resamplings of the packings)")

@@ -136,6 +136,16 @@ MeanError modes_column(const Table& t, const std::string& column) {
 
 std::string verdict(bool measured, bool agrees) { return !measured ? "not measured" : agrees ? "agrees" : "differs"; }
 
+// A statement that one measured number exceeds another ("a weaker drop than
+// GG") is decided only by a difference of more than two combined errors;
+// closer than that the data neither support nor contradict it.
+constexpr double decisive_sigmas = 2;
+std::string ordering_verdict(double excess, double error) {
+  if (!std::isfinite(excess)) return "not measured";
+  const double bound = decisive_sigmas * (std::isfinite(error) ? error : 0);
+  return excess > bound ? "agrees" : excess < -bound ? "differs" : "within errors";
+}
+
 // Rows of one preparation's fit table sorted by alpha.
 std::vector<std::size_t> by_alpha(const Table& t) {
   std::vector<std::size_t> idx(t.rows.size());
@@ -297,16 +307,26 @@ std::vector<Comparison> compare_with_paper(const StudyParameters& p, const Study
                    format_double(t.number(idx.front(), "alpha_deg")) + " and " +
                    format_double(t.number(idx.back(), "alpha_deg")) + " deg; last " + with_error(last, last_err) +
                    (drop.jackknife ? " (jackknife errors)" : "");
-      bool agrees = finite;
       if (std::string(prep) == "GG") {
-        agrees = agrees && ratio.mean >= 1.5 && ratio.mean <= 2.5;
+        c.verdict = verdict(true, finite && ratio.mean >= 1.5 && ratio.mean <= 2.5);
+      } else if (!finite || !(ratio.mean > 1)) {
+        c.verdict = verdict(true, false);
       } else {
+        // RL against GG, both with the errors of the same kind (jackknife when each has them).
         const auto gg_fit = r.fits.find({"GG", model});
-        const MeanError gg_ratio =
-            gg_fit == r.fits.end() ? MeanError{} : drop_ratio(gg_fit->second, column, nullptr).ratio;
-        agrees = agrees && ratio.mean > 1 && (!std::isfinite(gg_ratio.mean) || ratio.mean < gg_ratio.mean);
+        const Drop gg = gg_fit == r.fits.end() ? Drop{} : drop_ratio(gg_fit->second, column, r.jackknife_of(gg_fit->first));
+        const bool same_kind = gg.jackknife == drop.jackknife;
+        const MeanError rl = same_kind ? ratio : drop_ratio(t, column, nullptr).ratio;
+        const MeanError gg_ratio = same_kind ? gg.ratio : drop_ratio(gg_fit->second, column, nullptr).ratio;
+        if (!std::isfinite(gg_ratio.mean)) {
+          c.verdict = verdict(true, true);  // no GG to compare with: a finite drop is all there is to check
+        } else {
+          const double excess = gg_ratio.mean - rl.mean, error = std::hypot(gg_ratio.error, rl.error);
+          c.measured += "; GG " + with_error(gg_ratio.mean, gg_ratio.error) + ", GG - RL " + with_error(excess, error) +
+                        (same_kind ? "" : " (stated errors)");
+          c.verdict = ordering_verdict(excess, error);
+        }
       }
-      c.verdict = verdict(true, agrees);
       out.push_back(c);
     }
   }
@@ -633,8 +653,9 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
     o << "\nA verdict needs the stages behind it: alpha_c the critical scan, phi and Z the micro stage (GG at "
          "alpha = 0), the drops the fits of at least two angles, n70 and omega70 the modes stage. Tolerances: "
          "alpha_c within the paper's transition width (0.5 deg); phi within 2 standard errors or 0.003; a factor "
-         "'about 2' between 1.5 and 2.5; tau within 3 deg plus 2 sigma of the paper's 93 deg, modulo 180 (axis 1 "
-         "is the stiff one); n70 between 14 and 26.\n";
+         "'about 2' between 1.5 and 2.5; RL's drop weaker than GG's by more than 2 combined errors (within 2: "
+         "'within errors'); tau within 3 deg plus 2 sigma of the paper's 93 deg, modulo 180 (axis 1 is the stiff "
+         "one); n70 between 14 and 26; omega70 within 30 % of 0.3.\n";
   });
   return path;
 }

@@ -1,7 +1,7 @@
 // The study's report: OUTDIR/report.md with the paper's figures (PNG, drawn
 // by fit/study/scripts/study_figures.py), a table of every fitted number
 // with its uncertainty, and the paper's statements side by side with the
-// measured ones, each marked agrees / differs / not measured.  Uses whatever
+// measured ones, each marked agrees / differs / within errors / not measured.  Uses whatever
 // stages are done; a partial study gives a partial report.
 #pragma once
 
@@ -18,7 +18,7 @@ namespace granular::study {
 // One paper statement and the measured value.
 struct Comparison {
   Comparison(std::string s, std::string p) : statement(std::move(s)), paper(std::move(p)) {}
-  std::string statement, paper, measured, verdict;  // verdict: agrees, differs, not measured
+  std::string statement, paper, measured, verdict;  // verdict: agrees, differs, within errors, not measured
 };
 
 // The comparisons of the paper's statements with the done stages.
