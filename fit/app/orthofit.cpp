@@ -185,8 +185,8 @@ void plot_fit(const std::string& png, const FitRun& run, const std::vector<std::
   run_plot_script("fem/io/scripts/plot_profiles.py", args);
 }
 
-// --model graded: the homogeneous fit, then the grading's fit from its optimum.
-int fit_graded(const ProfileSet& data, const Settings& s, const std::string& command) {
+// The homogeneous fit, then the grading's fit from its optimum, both printed.
+GradedRun graded_run(const ProfileSet& data, const Settings& s, const std::string& command) {
   FitRun inputs;
   report_inputs(data, inputs);
   const FitOptions options = fit_options(s);
@@ -195,6 +195,12 @@ int fit_graded(const ProfileSet& data, const Settings& s, const std::string& com
   describe_run(run.homogeneous, data, options, s, command);
   print_table(std::cout, run.homogeneous);
   print_graded_table(std::cout, data, run);
+  return run;
+}
+
+// --model graded on one alpha.
+int fit_graded(const ProfileSet& data, const Settings& s, const std::string& command) {
+  const GradedRun run = graded_run(data, s, command);
   if (!s.json.empty()) write_output(s.json, [&](std::ostream& out) { write_graded_json(out, data, run); });
   if (!s.residuals.empty()) write_output(s.residuals, [&](std::ostream& out) { write_residual_table(out, data, run); });
   std::vector<std::string> fitted_paths;
@@ -239,6 +245,50 @@ int fit_single(const std::vector<std::string>& arguments, const Settings& s, con
   return 0;
 }
 
+// The scan table drawn by fit/scripts/plot_scan.py.
+void plot_scan_table(const Settings& s, const std::function<void(std::ostream&)>& write_table) {
+  std::unique_ptr<ScratchFolder> scratch;
+  std::string table = s.table;
+  if (table.empty()) {
+    scratch = std::make_unique<ScratchFolder>();
+    table = scratch->path() + "/scan.csv";
+    write_file_atomically(table, write_table);
+  }
+  make_parent_folder(s.plot);
+  run_plot_script("fit/scripts/plot_scan.py", {s.plot, table});
+}
+
+// --scan --model graded: the graded fit of every subfolder, a row each in the
+// table (the graded bulk under the homogeneous table's columns, then the
+// grading's parameters and the homogeneous chi2/dof); --json: an array of
+// the single fits' JSON.
+int fit_graded_scan(const std::vector<fs::path>& folders, const std::vector<ProfileSet>& sets, const Settings& s,
+                    const std::string& command, ProgressReporter& scanned) {
+  std::vector<GradedRun> runs;
+  for (std::size_t i = 0; i < folders.size(); ++i) {
+    std::cout << "== " << folders[i].string() << "\n";
+    runs.push_back(graded_run(sets[i], s, command));
+    if (!s.profiles_out.empty())
+      write_fitted((fs::path(s.profiles_out) / folders[i].filename()).string(), runs.back().fitted, nullptr);
+    scanned.update(long(i + 1), long(folders.size()));
+  }
+  std::vector<std::size_t> order(runs.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return runs[a].homogeneous.alpha_deg < runs[b].homogeneous.alpha_deg;
+  });
+  std::vector<GradedRun> sorted;
+  std::vector<ProfileSet> sorted_sets;
+  for (std::size_t i : order) sorted.push_back(runs[i]), sorted_sets.push_back(sets[i]);
+  const auto table = [&](std::ostream& out) { write_graded_scan_table(out, sorted, command); };
+  std::cout << "\n";
+  table(std::cout);
+  if (!s.table.empty()) write_output(s.table, table);
+  if (!s.json.empty()) write_output(s.json, [&](std::ostream& out) { write_graded_scan_json(out, sorted_sets, sorted); });
+  if (!s.plot.empty()) plot_scan_table(s, table);
+  return 0;
+}
+
 int fit_scan(const std::vector<std::string>& arguments, const Settings& s, const std::string& command) {
   if (arguments.size() != 1 || !fs::is_directory(arguments[0]))
     throw UsageError("--scan takes one folder whose subfolders hold the profiles of one alpha each");
@@ -253,10 +303,11 @@ int fit_scan(const std::vector<std::string>& arguments, const Settings& s, const
     sets.push_back(ProfileSet::load({folder.string()}, s.load_depth_over_h));
     model_for(sets.back(), s);
   }
-  std::vector<Outcome> outcomes;
   ProgressOptions quiet;
   quiet.quiet = s.quiet;
   ProgressReporter scanned("orthofit --scan", "folders", quiet);
+  if (s.model == "graded") return fit_graded_scan(folders, sets, s, command, scanned);
+  std::vector<Outcome> outcomes;
   for (std::size_t i = 0; i < folders.size(); ++i) {
     std::cout << "== " << folders[i].string() << "\n";
     outcomes.push_back(fit_one(sets[i], s, command));
@@ -278,17 +329,7 @@ int fit_scan(const std::vector<std::string>& arguments, const Settings& s, const
   write_scan_table(std::cout, runs, command);
   if (!s.table.empty()) write_output(s.table, [&](std::ostream& out) { write_scan_table(out, runs, command); });
   if (!s.json.empty()) write_output(s.json, [&](std::ostream& out) { write_scan_json(out, runs, command); });
-  if (!s.plot.empty()) {
-    std::unique_ptr<ScratchFolder> scratch;
-    std::string table = s.table;
-    if (table.empty()) {
-      scratch = std::make_unique<ScratchFolder>();
-      table = scratch->path() + "/scan.csv";
-      write_file_atomically(table, [&](std::ostream& out) { write_scan_table(out, runs, command); });
-    }
-    make_parent_folder(s.plot);
-    run_plot_script("fit/scripts/plot_scan.py", {s.plot, table});
-  }
+  if (!s.plot.empty()) plot_scan_table(s, [&](std::ostream& out) { write_scan_table(out, runs, command); });
   return 0;
 }
 
@@ -343,7 +384,7 @@ int main(int argc, char** argv) {
       const auto names = GradingFamily::names();
       if (std::find(names.begin(), names.end(), s.grading) == names.end())
         throw UsageError("--grading must be surface, surface-shear, power or linear, got '" + s.grading + "'");
-      if (s.scan) throw UsageError("--model graded fits one alpha (no --scan)");
+      if (s.scan && !s.residuals.empty()) throw UsageError("--residuals is for one alpha (no --scan)");
     }
     if ((s.model == "fem" || s.model == "spectral+fem" || s.model == "graded") && !fe_model_available())
       throw UsageError("--model " + s.model + " needs the deal.II build (this orthofit has the spectral model only)");

@@ -39,8 +39,11 @@ std::vector<std::string> GradingFamily::names() { return {"surface", "surface-sh
 GradedMaterial GradingFamily::material(const OrthotropicMaterial& bulk, const std::vector<double>& x) const {
   if (x.size() != extras_.size()) throw std::invalid_argument("grading '" + name_ + "' takes " + std::to_string(extras_.size()) + " extra parameters");
   if (name_ == "power") return GradedMaterial::power_law(bulk, x[0], x[1]);
-  // Moduli r + (1 - r) d: the power law of exponent 1 with d0 = r / (1 - r).
-  if (name_ == "linear") return GradedMaterial::power_law(bulk, 1.0, x[0] / (1.0 - x[0]));
+  // Moduli r + (1 - r) d: the power law of exponent 1 with d0 = r / (1 - r);
+  // a search that drives r to 1 in floating point (logit beyond ~37) has
+  // reached the homogeneous layer, the family's limit.
+  if (name_ == "linear")
+    return x[0] < 1 ? GradedMaterial::power_law(bulk, 1.0, x[0] / (1.0 - x[0])) : GradedMaterial::homogeneous(bulk);
   return GradedMaterial::surface_layer(bulk, x[0], x[1], name_ == "surface-shear" ? x[2] : 1.0);
 }
 

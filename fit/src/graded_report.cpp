@@ -150,6 +150,43 @@ void write_graded_json(std::ostream& out, const ProfileSet& data, const GradedRu
   out << j.dump(2) << "\n";
 }
 
+void write_graded_scan_table(std::ostream& out, const std::vector<GradedRun>& runs, const std::string& command) {
+  Header h;
+  h.set("kind", "orthotropic-fit-scan");
+  if (!runs.empty()) {
+    h.set("seed", std::to_string(runs.front().homogeneous.seed));
+    h.set("grading", runs.front().graded.family);
+  }
+  h.set("command", command);
+  write_header_lines(out, h);
+  out << "alpha_deg,preparation,G_over_E1,G_over_E1_err,E2_over_E1,E2_over_E1_err,nu21,nu21_err,tau_deg,tau_deg_err,"
+         "chi2_per_dof,n_points,model,load_depth_over_h";
+  const std::vector<std::string>& names = runs.empty() ? std::vector<std::string>{} : runs.front().graded.parameter_names;
+  for (std::size_t a = 4; a < names.size(); ++a) out << ',' << names[a] << ',' << names[a] << "_err";
+  out << ",homogeneous_chi2_per_dof\n";
+  for (const GradedRun& run : runs) {
+    const GradedFitResult& g = run.graded;
+    if (g.parameter_names != names) throw std::invalid_argument("write_graded_scan_table: runs of different gradings");
+    out << format_double(run.homogeneous.alpha_deg) << ',' << run.homogeneous.preparation;
+    for (std::size_t a = 0; a < 4; ++a) out << ',' << format_double(g.parameters[a]) << ',' << format_double(g.errors[a]);
+    out << ',' << format_double(g.chi2_per_dof) << ',' << g.n_points << ",fem-graded,"
+        << format_double(run.homogeneous.load_depth_over_h);
+    for (std::size_t a = 4; a < names.size(); ++a)
+      out << ',' << format_double(g.parameters[a]) << ',' << format_double(g.errors[a]);
+    out << ',' << format_double(run.homogeneous.result.chi2_per_dof) << '\n';
+  }
+}
+
+void write_graded_scan_json(std::ostream& out, const std::vector<ProfileSet>& data, const std::vector<GradedRun>& runs) {
+  json scan = json::array();
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    std::ostringstream one;
+    write_graded_json(one, data.at(i), runs[i]);
+    scan.push_back(json::parse(one.str()));
+  }
+  out << scan.dump(2) << "\n";
+}
+
 void write_residual_table(std::ostream& out, const ProfileSet& data, const GradedRun& run) {
   out << header_comment("kind", "fit-residuals") << header_comment("preparation", data.preparation())
       << header_comment("alpha_deg", format_double(data.alpha_deg()))

@@ -85,6 +85,9 @@ fit_cli_test(fit_cli_synthetic_unwritable EXIT 1 ONE_LINE_ERROR OUTPUT "make-syn
 fit_cli_test(fit_cli_graded_bad_family EXIT 2 ONE_LINE_ERROR OUTPUT "orthofit: error: --grading must be"
              ABSENT ${out}/graded COMMAND $<TARGET_FILE:orthofit> ${fit_data}/GG_alpha10 --model graded --grading magic
                                          --residuals ${out}/graded/residuals.csv)
+fit_cli_test(fit_cli_graded_scan_no_residuals EXIT 2 ONE_LINE_ERROR
+             OUTPUT "orthofit: error: --residuals is for one alpha \\(no --scan\\)"
+             COMMAND $<TARGET_FILE:orthofit> ${fit_data}/GG_scan --scan --model graded --grading linear --residuals ${out}/r.csv)
 fit_cli_test(fit_cli_grading_needs_graded EXIT 2 ONE_LINE_ERROR
              OUTPUT "orthofit: error: --grading and --residuals are for --model graded"
              COMMAND $<TARGET_FILE:orthofit> ${fit_data}/GG_alpha10 --model spectral --grading power)

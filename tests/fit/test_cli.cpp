@@ -222,3 +222,84 @@ TEST_F(Cli, OrthofitRefusesProfilesOfDifferentLoadDepths) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--load-depth-over-h must be in [0, 1)"), std::string::npos) << bad.err;
 }
+
+#ifdef GRANULAR_FIT_WITH_FE
+// orthofit --scan --model graded (linear grading) on two homogeneous
+// synthetic layers (alpha 0 and 10, 150-realization noise): one table row per
+// alpha, sorted, with the graded bulk under the homogeneous table's columns,
+// the surface ratio and its error and the homogeneous chi2/dof; the JSON
+// array holds the same numbers; a row is the single-alpha graded fit of that
+// folder (the same code path, bit for bit); and since the layers are
+// homogeneous, the bulk is the truth within 3.5 stated sigma (Recovery's
+// bound) and r is 1 within 3 sigma, or at 1, the family's limit.
+TEST_F(Cli, OrthofitScansGradedFitsOneRowPerAlpha) {
+  const fs::path scan = dir_ / "scan";
+  const std::string truth = " --theta -60,60 --G-over-E1 0.3 --E2-over-E1 0.6 --nu21 0.3 --tau 20";
+  ASSERT_EQ(run(std::string(MAKE_SYNTHETIC_EXE) + " --out " + (scan / "b").string() + " --alpha 0 --seed 4" + truth)
+                .exit_code, 0);
+  ASSERT_EQ(run(std::string(MAKE_SYNTHETIC_EXE) + " --out " + (scan / "a").string() + " --alpha 10 --seed 3" + truth)
+                .exit_code, 0);
+  const fs::path table = dir_ / "graded.csv", json_path = dir_ / "graded.json";
+  const CommandResult r = run(std::string(ORTHOFIT_EXE) + " --scan " + scan.string() +
+                              " --model graded --grading linear --quiet --table " + table.string() + " --json " +
+                              json_path.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+
+  std::ifstream in(table);
+  std::string line, header;
+  std::vector<std::map<std::string, std::string>> rows;
+  std::vector<std::string> columns;
+  bool grading_named = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("# ", 0) == 0) {
+      grading_named = grading_named || line == "# grading: linear";
+      continue;
+    }
+    std::vector<std::string> cells;
+    std::stringstream s(line);
+    for (std::string c; std::getline(s, c, ',');) cells.push_back(c);
+    if (columns.empty()) {
+      columns = cells;
+      continue;
+    }
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < columns.size(); ++i) row[columns[i]] = cells.at(i);
+    rows.push_back(row);
+  }
+  EXPECT_TRUE(grading_named);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0]["alpha_deg"], "0");
+  EXPECT_EQ(rows[1]["alpha_deg"], "10");
+  for (const char* c : {"surface_ratio", "surface_ratio_err", "homogeneous_chi2_per_dof", "G_over_E1_err", "n_points"})
+    EXPECT_NE(std::find(columns.begin(), columns.end(), c), columns.end()) << c;
+
+  std::ifstream jin(json_path);
+  const nlohmann::json j = nlohmann::json::parse(jin);
+  ASSERT_TRUE(j.is_array());
+  ASSERT_EQ(j.size(), 2u);
+  const std::pair<const char*, double> moduli[] = {{"G_over_E1", 0.3}, {"E2_over_E1", 0.6}, {"nu21", 0.3}, {"tau_deg", 20}};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto& row = rows[i];
+    EXPECT_EQ(row.at("model"), "fem-graded");
+    EXPECT_EQ(j[i]["alpha_deg"].get<double>(), std::stod(row.at("alpha_deg")));
+    EXPECT_EQ(j[i]["chi2_per_dof"].get<double>(), std::stod(row.at("chi2_per_dof")));
+    EXPECT_EQ(j[i]["homogeneous"]["chi2_per_dof"].get<double>(), std::stod(row.at("homogeneous_chi2_per_dof")));
+    for (const auto& [key, value] : moduli) {
+      EXPECT_EQ(j[i][key].get<double>(), std::stod(row.at(key))) << key;
+      EXPECT_LT(std::abs(std::stod(row.at(key)) - value), 3.5 * std::stod(row.at(std::string(key) + "_err")))
+          << key << " at alpha " << row.at("alpha_deg");
+    }
+    const double ratio = std::stod(row.at("surface_ratio")), ratio_err = std::stod(row.at("surface_ratio_err"));
+    EXPECT_TRUE(ratio == 1 || std::abs(ratio - 1) < 3 * ratio_err) << ratio << " +- " << ratio_err;
+  }
+
+  const fs::path single = dir_ / "single.json";
+  ASSERT_EQ(run(std::string(ORTHOFIT_EXE) + " " + (scan / "a").string() +
+                " --model graded --grading linear --quiet --json " + single.string())
+                .exit_code, 0);
+  std::ifstream sin(single);
+  const nlohmann::json one = nlohmann::json::parse(sin);
+  for (const char* key : {"G_over_E1", "E2_over_E1", "nu21", "tau_deg", "surface_ratio", "chi2_per_dof"})
+    EXPECT_EQ(one[key], j[1][key]) << key;
+}
+#endif

@@ -34,6 +34,12 @@ TEST(GradingFamily, SearchCoordinatesRoundTripAndStayInRange) {
     }
   }
   EXPECT_THROW(GradingFamily::named("base"), std::invalid_argument);
+  // A search that drives r to 1 in floating point has reached the linear
+  // family's limit, the homogeneous layer (it threw, as a power law of d0 = inf).
+  const GradingFamily linear = GradingFamily::named("linear");
+  ASSERT_EQ(linear.from_search(0, 40), 1.0);
+  EXPECT_EQ(linear.material({0.3, 0.6, 0.3, 20}, {1.0}).describe(),
+            GradedMaterial::homogeneous({0.3, 0.6, 0.3, 20}).describe());
   const GradingFamily surface = GradingFamily::named("surface");
   EXPECT_EQ(surface.start_grid().size(), 6u);
   EXPECT_EQ(surface.material({0.3, 0.6, 0.3, 20}, {0.1, 0.4}).describe(),

@@ -35,6 +35,7 @@ TEST(StudyParameters, AnEmptyFileGivesTheDocumentedDefaults) {
   EXPECT_EQ(p.theta, d.theta);
   EXPECT_EQ(p.alpha, d.alpha);
   EXPECT_EQ(p.fit_models, (std::vector<std::string>{"spectral+fem"}));
+  EXPECT_EQ(p.fit_grading, "linear");
   EXPECT_EQ(p.realizations, 150);
   EXPECT_TRUE(p.critical && p.ensembles && p.fits && p.micro && p.modes);
   EXPECT_EQ(p.modes_preparations, (std::vector<std::string>{"GG"}));
@@ -50,7 +51,8 @@ TEST(StudyParameters, PrintedParametersReadBackToTheSameValues) {
   p.alpha["RL"] = {0, 2.5, 19.75};
   p.theta = {-45, 45};
   p.dem_options = "--kn 1e3 --budget 600000";
-  p.fit_models = {"spectral", "fem"};
+  p.fit_models = {"spectral", "fem", "graded"};
+  p.fit_grading = "surface-shear";
   p.launcher = "mpirun -np 8 --hostfile hosts";
   p.modes = false;
   p.critical_alpha = "12:22:1";
@@ -68,6 +70,7 @@ TEST(StudyParameters, PrintedParametersReadBackToTheSameValues) {
   EXPECT_EQ(q.theta, p.theta);
   EXPECT_EQ(q.dem_options, p.dem_options);
   EXPECT_EQ(q.fit_models, p.fit_models);
+  EXPECT_EQ(q.fit_grading, "surface-shear");
   EXPECT_EQ(q.launcher, p.launcher);
   EXPECT_FALSE(q.modes);
   EXPECT_EQ(q.critical_alpha, "12:22:1");
@@ -113,6 +116,7 @@ TEST(StudyParameters, BadValuesAreRefusedInOneLineNamingTheParameter) {
   check("subsection critical angle\n  set alpha = 17\n  set search = bisection\nend\n", "critical angle/search");
   check("subsection critical angle\n  set search = binary\nend\n", "search");
   check("subsection fits\n  set models = magic\nend\n", "models");
+  check("subsection fits\n  set grading = quadratic\nend\n", "grading");
   check("subsection fits\n  set jackknife groups = -2\nend\n", "jackknife groups");
   check("subsection fits\n  set jackknife = maybe\nend\n", "jackknife");
   check("subsection execution\n  set threads = -1\nend\n", "threads");

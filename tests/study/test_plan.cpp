@@ -187,9 +187,10 @@ TEST(StudyPlan, AJackknifePerFitFollowsItsFit) {
     EXPECT_EQ(fit.kind, StageKind::fit);
     EXPECT_EQ(fit.preparation, s.preparation);
     EXPECT_EQ(fit.model, s.model);
+    EXPECT_EQ(s.model, p.fit_models.front());  // the model of record's fits only
     EXPECT_EQ(s.folder.rfind("jackknife/" + s.preparation + "_" + s.model + "-", 0), 0u) << s.folder;
   }
-  EXPECT_EQ(jackknives, 4);  // 2 preparations x 2 models
+  EXPECT_EQ(jackknives, 2);  // 2 preparations
   // The other stages are those of the study without it.
   StudyParameters without = small();
   std::vector<std::string> others;
@@ -225,6 +226,35 @@ TEST(StudyPlan, AJackknifePerFitFollowsItsFit) {
       EXPECT_EQ(grouped.stages[i].key_args, (std::vector<std::string>{"jackknife_fits.py", "--groups", "12"}));
     }
   }
+}
+
+// The graded model is a fit of its own, keyed by its grading: a changed
+// grading changes the graded fits and nothing else, and leaves the
+// homogeneous fits' folders as they were without a graded model.
+TEST(StudyPlan, TheGradedFitIsKeyedByItsGradingAlone) {
+  StudyParameters p = small();
+  const auto homogeneous = folder_by_label(p);
+  p.fit_models.push_back("graded");
+  const StudyPlan plan = plan_study(p);
+  int graded = 0;
+  for (const Stage& s : plan.stages) {
+    if (s.kind == StageKind::fit && s.model == "graded") {
+      ++graded;
+      EXPECT_EQ(s.key_args, (std::vector<std::string>{"orthofit", "--scan", "--model", "graded", "--seed", "1",
+                                                      "--grading", "linear"}));
+      continue;
+    }
+    const std::string label =
+        std::string(kind_name(s.kind)) + " " + s.preparation + " " + s.model + " " + std::to_string(s.alpha_deg);
+    EXPECT_EQ(homogeneous.at(label), s.folder) << label;
+  }
+  EXPECT_EQ(graded, 2);
+  StudyParameters power = p;
+  power.fit_grading = "power";
+  const StudyPlan other = plan_study(power);
+  ASSERT_EQ(other.stages.size(), plan.stages.size());
+  for (std::size_t i = 0; i < plan.stages.size(); ++i)
+    EXPECT_EQ(other.stages[i].folder != plan.stages[i].folder, plan.stages[i].model == "graded") << plan.stages[i].folder;
 }
 
 TEST(StudyPlan, OptionsSplitLikeAShell) {

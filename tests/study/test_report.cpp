@@ -141,6 +141,39 @@ TEST(StudyReport, TheWeakerDropOfRlIsDecidedBeyondTwoErrors) {
   EXPECT_EQ(rl_verdict(0.9).substr(0, 8), "differs:");  // a rise is no drop, whatever GG does
 }
 
+// A graded fit's table (orthofit --scan --model graded) shows its grading's
+// parameters with their errors and the homogeneous chi2/dof beside its own;
+// the model of record's table keeps its columns.
+TEST(StudyReport, AGradedFitShowsItsGradingAndBothChiSquares) {
+  ScratchDir dir;
+  StudyParameters p = tiny(dir.file("graded"), 0.5, "");
+  p.fit_models = {"spectral", "graded"};
+  fitted_study(p, 0.4, 2);
+  const StudyPlan plan = plan_study(p);
+  const StudyFolder f(p.output_folder);
+  for (const Stage& s : plan.stages)
+    if (s.kind == StageKind::fit && s.model == "graded")
+      write_file(f.path(s) + "/scan.csv",
+                 "# kind: orthotropic-fit-scan\n# grading: linear\n"
+                 "alpha_deg,preparation,G_over_E1,G_over_E1_err,E2_over_E1,E2_over_E1_err,nu21,nu21_err,tau_deg,"
+                 "tau_deg_err,chi2_per_dof,n_points,model,load_depth_over_h,surface_ratio,surface_ratio_err,"
+                 "homogeneous_chi2_per_dof\n"
+                 "0,GG,0.41,0.01,0.8,0.02,0.2,0.01,1,1,3.5,3130,fem-graded,0,0.56,0.05,4.11\n"
+                 "10,GG,0.36,0.01,0.7,0.02,0.2,0.01,-30,1,5.25,3130,fem-graded,0,1,0.8,5.25\n");
+  const std::string report = read_file(write_report(p, plan, f, "test"));
+  EXPECT_NE(report.find("### GG, model graded (grading linear; the bulk's moduli)\n\n| alpha (deg) | G/E1 | E2/E1 | "
+                        "nu21 | tau (deg) | surface_ratio | chi2/dof | chi2/dof homogeneous | points |\n"
+                        "|---|---|---|---|---|---|---|---|---|\n"
+                        "| 0 | 0.410 ± 0.010 | 0.800 ± 0.020 | 0.200 ± 0.010 | 1.0 ± 1.0 | 0.560 ± 0.050 | 3.50 | 4.11 | "
+                        "3130 |"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("### GG, model spectral\n\n| alpha (deg) | G/E1 | E2/E1 | nu21 | tau (deg) | chi2/dof | points |\n"
+                        "|---|---|---|---|---|---|---|\n"),
+            std::string::npos)
+      << report;
+}
+
 // The jackknife section: what to set while the study has no jackknife stage
 // done, then the stage's table, each error with its ratio to the stated one
 // (0.0088 / 0.004 = 2.2); the drops and tau of 'Against the paper' then use

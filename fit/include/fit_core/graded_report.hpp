@@ -36,6 +36,13 @@ std::vector<ResidualSummary> residual_summary(const ProfileSet& data, const Grad
 
 void print_graded_table(std::ostream& out, const ProfileSet& data, const GradedRun& run);
 void write_graded_json(std::ostream& out, const ProfileSet& data, const GradedRun& run);
+// --scan: one row per run (sorted by the caller), the graded bulk under the
+// homogeneous scan table's columns (model fem-graded, chi2_per_dof the
+// graded fit's), then each extra parameter with its error and the
+// homogeneous fit's chi2/dof.  All runs of one grading.
+void write_graded_scan_table(std::ostream& out, const std::vector<GradedRun>& runs, const std::string& command);
+// --scan --json: the array of write_graded_json of every run (data[i] is run i's input).
+void write_graded_scan_json(std::ostream& out, const std::vector<ProfileSet>& data, const std::vector<GradedRun>& runs);
 // CSV, one row per (theta, t): the normalised residuals of both fits.
 void write_residual_table(std::ostream& out, const ProfileSet& data, const GradedRun& run);
 

@@ -56,9 +56,11 @@ double modes_seconds(int grains) {
   return 0.5 + 2.9 * n * n * n;
 }
 
-// One fit of an ensemble's theta profiles (the model's cost per angle at 3 theta).
+// One fit of an ensemble's theta profiles (the model's cost per angle at 3
+// theta; graded: the homogeneous fit, then 60 to 140 FE solves, 11 to 23 s
+// at 5 theta in fit/README.md).
 double fit_seconds(const std::string& model, const StudyParameters& p) {
-  const double per = model == "fem" ? 40 : model == "spectral" ? 0.5 : 0.7;
+  const double per = model == "fem" ? 40 : model == "spectral" ? 0.5 : model == "graded" ? 10 : 0.7;
   return per * double(p.theta.size()) / 3.0;
 }
 

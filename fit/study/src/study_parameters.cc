@@ -102,14 +102,19 @@ void declare(ParameterHandler& prm, const StudyParameters& p) {
 
   prm.enter_subsection("fits");
   prm.declare_entry("enabled", p.fits ? "true" : "false", Patterns::Bool(), "Fit the moduli of every alpha.");
-  prm.declare_entry("models", join(p.fit_models), Patterns::List(Patterns::Selection("spectral+fem|spectral|fem"), 1),
+  prm.declare_entry("models", join(p.fit_models),
+                    Patterns::List(Patterns::Selection("spectral+fem|spectral|fem|graded"), 1),
                     "orthofit models, each a scan of its own: spectral+fem (spectral search, FE polish: the model "
-                    "of record), spectral, fem. The first one is the report's.");
+                    "of record), spectral, fem, graded (spectral+fem, then the moduli graded in depth by 'grading', "
+                    "FE). The first one is the report's, and the only one with a jackknife.");
+  prm.declare_entry("grading", p.fit_grading, Patterns::Selection("linear|power|surface|surface-shear"),
+                    "The graded model's family (orthofit --grading): linear (moduli r + (1 - r) depth, r at the "
+                    "surface), power, surface, surface-shear (fit/README.md). Part of the graded fit's key only.");
   prm.declare_entry("seed", std::to_string(p.fit_seed), Patterns::Integer(0), "Seed of the fits' global stage.");
   prm.declare_entry("extra options", p.fit_options, Patterns::Anything(),
                     "Options passed verbatim to orthofit, e.g. '--starts 8'.");
   prm.declare_entry("jackknife", p.fit_jackknife ? "true" : "false", Patterns::Bool(),
-                    "Jackknife errors of every fit: each ensemble fitted again without each static packing in turn "
+                    "Jackknife errors of the model of record's fits: each ensemble fitted again without each static packing in turn "
                     "(fit/study/scripts/jackknife_fits.py; about 'realizations' times the fit's cost). The fit's "
                     "stated errors take its theta profiles as independent; these do not.");
   prm.declare_entry("jackknife groups", std::to_string(p.fit_jackknife_groups), Patterns::Integer(0),
@@ -288,6 +293,7 @@ StudyParameters read_parameters(const std::string& path, const std::string& over
   prm.enter_subsection("fits");
   p.fits = prm.get_bool("enabled");
   p.fit_models = split_list(prm.get("models"));
+  p.fit_grading = prm.get("grading");
   p.fit_seed = static_cast<unsigned long>(prm.get_integer("seed"));
   p.fit_options = prm.get("extra options");
   p.fit_jackknife = prm.get_bool("jackknife");

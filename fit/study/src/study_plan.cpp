@@ -159,6 +159,7 @@ StudyPlan plan_study(const StudyParameters& p) {
         Stage s{StageKind::fit, prep};
         s.model = model;
         s.key_args = {"orthofit", "--scan", "--model", model, "--seed", std::to_string(p.fit_seed)};
+        if (model == "graded") append(s.key_args, {"--grading", p.fit_grading});
         append(s.key_args, fit_words);
         s.inputs = ensembles_of(prep);
         finish(s, plan, prep + "_" + model, "fits");
@@ -191,9 +192,10 @@ StudyPlan plan_study(const StudyParameters& p) {
     }
   // The script reads the model, seed and options from the fit's own command,
   // so the fit's folder (keyed by them and by its ensembles) is its key.
+  // Only the model of record's: a graded scan costs ten homogeneous ones.
   if (p.fits && p.fit_jackknife)
     for (std::size_t f = 0, n = plan.stages.size(); f < n; ++f) {
-      if (plan.stages[f].kind != StageKind::fit) continue;
+      if (plan.stages[f].kind != StageKind::fit || plan.stages[f].model != p.fit_models.front()) continue;
       Stage s{StageKind::jackknife, plan.stages[f].preparation};
       s.model = plan.stages[f].model;
       s.key_args = {"jackknife_fits.py"};

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <set>
 
 namespace granular::study {
 
@@ -135,6 +136,20 @@ MeanError modes_column(const Table& t, const std::string& column) {
 }
 
 std::string verdict(bool measured, bool agrees) { return !measured ? "not measured" : agrees ? "agrees" : "differs"; }
+
+// The extra parameters of a graded fit's table (orthofit --scan --model
+// graded): its columns beyond the homogeneous table's, errors aside.
+std::vector<std::string> grading_columns(const Table& t) {
+  static const std::set<std::string> standard{"alpha_deg",  "preparation", "G_over_E1", "E2_over_E1", "nu21",
+                                              "tau_deg",    "chi2_per_dof", "n_points", "model", "load_depth_over_h",
+                                              "homogeneous_chi2_per_dof"};
+  std::vector<std::string> out;
+  if (t.rows.empty()) return out;
+  for (const auto& [column, value] : t.rows.front())
+    if (!standard.count(column) && !(column.size() > 4 && column.compare(column.size() - 4, 4, "_err") == 0))
+      out.push_back(column);
+  return out;
+}
 
 // A statement that one measured number exceeds another ("a weaker drop than
 // GG") is decided only by a difference of more than two combined errors;
@@ -563,15 +578,31 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
     o << "## Fitted moduli\n\n";
     if (r.fits.empty()) o << "No fit done.\n\n";
     for (const auto& [key, t] : r.fits) {
-      o << "### " << key.first << ", model " << key.second << "\n\n"
-        << "| alpha (deg) | G/E1 | E2/E1 | nu21 | tau (deg) | chi2/dof | points |\n|---|---|---|---|---|---|---|\n";
-      for (std::size_t i : by_alpha(t))
+      const std::vector<std::string> extras = grading_columns(t);
+      const bool graded = t.header.count("grading") > 0;
+      o << "### " << key.first << ", model " << key.second;
+      if (graded) o << " (grading " << t.header.at("grading") << "; the bulk's moduli)";
+      o << "\n\n| alpha (deg) | G/E1 | E2/E1 | nu21 | tau (deg) |";
+      for (const auto& e : extras) o << " " << e << " |";
+      o << " chi2/dof |" << (graded ? " chi2/dof homogeneous |" : "") << " points |\n|---|---|---|---|---|";
+      for (std::size_t k = 0; k < extras.size() + (graded ? 3 : 2); ++k) o << "---|";
+      o << "\n";
+      for (std::size_t i : by_alpha(t)) {
         o << "| " << format_double(t.number(i, "alpha_deg")) << " | "
           << with_error(t.number(i, "G_over_E1"), t.number(i, "G_over_E1_err")) << " | "
           << with_error(t.number(i, "E2_over_E1"), t.number(i, "E2_over_E1_err")) << " | "
           << with_error(t.number(i, "nu21"), t.number(i, "nu21_err")) << " | "
-          << with_error(t.number(i, "tau_deg"), t.number(i, "tau_deg_err")) << " | " << fixed(t.number(i, "chi2_per_dof"), 2)
-          << " | " << format_double(t.number(i, "n_points")) << " |\n";
+          << with_error(t.number(i, "tau_deg"), t.number(i, "tau_deg_err")) << " | ";
+        for (const auto& e : extras) o << with_error(t.number(i, e), t.number(i, e + "_err")) << " | ";
+        o << fixed(t.number(i, "chi2_per_dof"), 2) << " | ";
+        if (graded) o << fixed(t.number(i, "homogeneous_chi2_per_dof"), 2) << " | ";
+        o << format_double(t.number(i, "n_points")) << " |\n";
+      }
+      if (graded)
+        o << "\nThe layer's moduli E1, E2, G scale with the height by the grading's parameters (linear: r + (1 - r) "
+             "depth, r the surface's over the base's; r = 1 is the homogeneous layer, the family's limit); nu21 "
+             "and tau are the same at every height. 'chi2/dof homogeneous' is the homogeneous FE fit's on the same "
+             "mesh.\n";
       o << "\n";
     }
     if (!r.fits.empty()) write_jackknife_section(o, r, root);

@@ -45,10 +45,11 @@ struct StudyParameters {
 
   // subsection fits
   bool fits = true;
-  std::vector<std::string> fit_models{"spectral+fem"};
+  std::vector<std::string> fit_models{"spectral+fem"};  // the first is the model of record
+  std::string fit_grading = "linear";  // the graded model's family (orthofit --grading)
   unsigned long fit_seed = 1;
   std::string fit_options;  // verbatim to orthofit
-  bool fit_jackknife = false;  // a jackknife stage per fit (fit/study/scripts/jackknife_fits.py)
+  bool fit_jackknife = false;  // a jackknife stage per fit of the model of record (fit/study/scripts/jackknife_fits.py)
   int fit_jackknife_groups = 0;  // groups of packings left out in turn; 0: each packing
 
   // subsection micro
