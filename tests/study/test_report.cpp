@@ -172,6 +172,9 @@ TEST(StudyReport, AGradedFitShowsItsGradingAndBothChiSquares) {
                         "|---|---|---|---|---|---|---|\n"),
             std::string::npos)
       << report;
+  // Drawn (fit/study/scripts/study_figures.py), and shown.
+  EXPECT_TRUE(fs::exists(p.output_folder + "/figures/fig3_graded.png"));
+  EXPECT_NE(report.find("](figures/fig3_graded.png)"), std::string::npos) << report;
 }
 
 // The jackknife section: what to set while the study has no jackknife stage

@@ -6,7 +6,8 @@ usage: study_figures.py SOURCES.csv FIGDIR
 
 Writes into FIGDIR, for what the sources hold: critical.png (static fraction
 versus alpha), fig1_profiles.png (profiles and fit at two theta, Fig. 1),
-fig3_moduli.png (G/E1, E2/E1, nu21, tau versus alpha, Fig. 3), compare_moduli.png
+fig3_moduli.png (G/E1, E2/E1, nu21, tau versus alpha, Fig. 3), fig3_graded.png
+(chi2/dof of the homogeneous and the graded fit, the grading's parameters), compare_moduli.png
 (the same for this study and those of 'report/compare with'; both with the
 jackknife errors of the rows of kind 'jackknife' where a study has them), fig4_micro.png
 and fig4_fabric_<preparation>.png (Fig. 4), fig4_fabric_axis.png (the fitted stiff
@@ -250,6 +251,43 @@ def figure5(sources, figdir):
     save(fig, os.path.join(figdir, "fig5_n70.png"))
 
 
+def figure_graded(sources, figdir):
+    """fig3_graded.png: chi2/dof of the homogeneous and the graded fit, and the
+    grading's parameters with their errors, versus alpha (rows of kind 'graded')."""
+    rows = [s for s in sources if s["kind"] == "graded"]
+    if not rows:
+        return
+    tables = [(s["preparation"], read_table(s["path"])) for s in rows]
+    standard = {"alpha_deg", "preparation", "G_over_E1", "E2_over_E1", "nu21", "tau_deg", "chi2_per_dof",
+                "n_points", "model", "load_depth_over_h", "homogeneous_chi2_per_dof"}
+    extras = sorted({c for _, (_, t) in tables for c in (t[0] if t else {})
+                     if c not in standard and not c.endswith("_err")})
+    fig, axes = plt.subplots(1, 1 + len(extras), figsize=(5.5 * (1 + len(extras)), 4), constrained_layout=True,
+                             squeeze=False)
+    axes = axes[0]
+    for prep, (header, t) in tables:
+        t = sorted(t, key=lambda r: num(r["alpha_deg"]))
+        alpha = [num(r["alpha_deg"]) for r in t]
+        line, = axes[0].plot(alpha, [num(r["homogeneous_chi2_per_dof"]) for r in t], marker="o", ls="--",
+                             label=f"{prep}, homogeneous")
+        axes[0].plot(alpha, [num(r["chi2_per_dof"]) for r in t], marker="s", color=line.get_color(),
+                     label=f"{prep}, graded ({header.get('grading', '?')})")
+        for ax, e in zip(axes[1:], extras):
+            ax.errorbar(alpha, [num(r[e]) for r in t], yerr=[num(r.get(e + "_err")) for r in t], marker="s",
+                        capsize=3, color=line.get_color(), label=prep)
+    axes[0].set_ylabel("chi2 / dof")
+    axes[0].axhline(1, color="0.6", ls=":")
+    for ax, e in zip(axes[1:], extras):
+        ax.set_ylabel(e + (" (moduli at the surface / at the base)" if e == "surface_ratio" else ""))
+        if e == "surface_ratio":
+            ax.axhline(1, color="0.6", ls=":", label="homogeneous")
+    for ax in axes:
+        ax.set_xlabel("alpha (deg)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    save(fig, os.path.join(figdir, "fig3_graded.png"))
+
+
 def main(argv):
     if len(argv) != 3 or argv[1] in ("-h", "--help"):
         print(__doc__)
@@ -260,6 +298,7 @@ def main(argv):
     critical(sources, figdir)
     figure1(sources, header, figdir)
     figure3(sources, figdir)
+    figure_graded(sources, figdir)
     compare(sources, figdir)
     figure_fabric_axis(sources, figdir)
     figure4(sources, figdir)

@@ -488,6 +488,8 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
             o << "fitted," << s.preparation << "," << format_double(plan.stages[e].alpha_deg) << "," << s.model << ","
               << dir << "/fitted/" << plan.stages[e].folder.substr(plan.stages[e].folder.find('/') + 1) << ",\n";
       }
+      if (s.kind == StageKind::fit && s.model == "graded")
+        o << "graded," << s.preparation << ",," << s.model << "," << dir << "/scan.csv,\n";
       if (s.kind == StageKind::jackknife && s.model == model) {
         o << "jackknife," << s.preparation << ",," << s.model << "," << dir << "/jackknife.csv,\n";
         if (!others.empty())
@@ -562,6 +564,8 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
                                 "orthotropic layer (lines) at two theta.");
     figure("fig3_moduli.png",
            "Fig. 3: fitted G/E1, E2/E1, nu21 and tau versus alpha (" + fit_errors(!r.jackknife.empty()) + ").");
+    figure("fig3_graded.png", "chi2/dof of the homogeneous FE fit and of the graded one (moduli graded in depth), "
+                              "and the grading's parameters with their stated errors, versus alpha.");
     figure("fig4_micro.png", "Fig. 4a: bulk coordination Z, Z* (rattlers removed), friction mobilisation and volume "
                              "fraction versus alpha (standard errors over packings).");
     for (const char* prep : {"GG", "RL"})
