@@ -223,7 +223,7 @@ def main():
     sw2 = max(at_zero or [anova(g)[2] for _, g in table])
     sb2 = max(0.0, rho) / (1 - max(0.0, rho)) * sw2
     print(f"\npooled intra-packing correlation rho = {rho:.3f} +- {rho_err:.3f} (sum of s_b^2 over sum of s_b^2 + s_w^2, "
-          f"{len(rows)} (folder, theta); error: {a.bootstrap} bootstrap resamplings of the packings)")
+          f"{len(table)} (folder, theta); error: {a.bootstrap} bootstrap resamplings of the packings)")
     print(f"largest scatter of one response at theta = 0: s_w = {math.sqrt(sw2):.4f} (sigma h / F0); "
           f"s_b = {math.sqrt(sb2):.4f} from the pooled rho")
     print(f"\nfor a standard error {a.target} at the peak, {a.theta_count} theta per position, "
