@@ -169,14 +169,17 @@ void print_table(std::ostream& out, const FitRun& run) {
   if (!r.uncertainty.identifiable) out << "  note: some parameters are not identifiable from these data (infinite error)\n";
 }
 
+const char* const scan_table_columns =
+    "alpha_deg,preparation,G_over_E1,G_over_E1_err,E2_over_E1,E2_over_E1_err,nu21,nu21_err,tau_deg,tau_deg_err,"
+    "chi2_per_dof,n_points,model,load_depth_over_h";
+
 void write_scan_table(std::ostream& out, const std::vector<FitRun>& runs, const std::string& command) {
   Header h;
   h.set("kind", "orthotropic-fit-scan");
   if (!runs.empty()) h.set("seed", std::to_string(runs.front().seed));
   h.set("command", command);
   write_header_lines(out, h);
-  out << "alpha_deg,preparation,G_over_E1,G_over_E1_err,E2_over_E1,E2_over_E1_err,nu21,nu21_err,tau_deg,tau_deg_err,"
-         "chi2_per_dof,n_points,model,load_depth_over_h\n";
+  out << scan_table_columns << '\n';
   for (const auto& run : runs) {
     const Parameters p = parameters_of(run.result.material);
     out << format_double(run.alpha_deg) << ',' << run.preparation;

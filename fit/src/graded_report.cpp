@@ -159,8 +159,7 @@ void write_graded_scan_table(std::ostream& out, const std::vector<GradedRun>& ru
   }
   h.set("command", command);
   write_header_lines(out, h);
-  out << "alpha_deg,preparation,G_over_E1,G_over_E1_err,E2_over_E1,E2_over_E1_err,nu21,nu21_err,tau_deg,tau_deg_err,"
-         "chi2_per_dof,n_points,model,load_depth_over_h";
+  out << scan_table_columns;
   const std::vector<std::string>& names = runs.empty() ? std::vector<std::string>{} : runs.front().graded.parameter_names;
   for (std::size_t a = 4; a < names.size(); ++a) out << ',' << names[a] << ',' << names[a] << "_err";
   out << ",homogeneous_chi2_per_dof\n";

@@ -36,6 +36,9 @@ void print_table(std::ostream& out, const FitRun& run);
 void print_sum_rules(std::ostream& out, const std::vector<SumRuleCheck>& checks);
 // Scan table: one row per alpha (CSV with a # header like the profiles).
 void write_scan_table(std::ostream& out, const std::vector<FitRun>& runs, const std::string& command);
+// The scan table's column names, comma-separated, without a line end (the
+// graded scan table starts with them).
+extern const char* const scan_table_columns;
 
 // The fitted model profiles with the data's header, source = the model of
 // record, and the fitted parameters and command added.
