@@ -162,6 +162,8 @@ void write_graded_scan_table(std::ostream& out, const std::vector<GradedRun>& ru
   out << scan_table_columns;
   const std::vector<std::string>& names = runs.empty() ? std::vector<std::string>{} : runs.front().graded.parameter_names;
   for (std::size_t a = 4; a < names.size(); ++a) out << ',' << names[a] << ',' << names[a] << "_err";
+  for (std::size_t a = 4; a < names.size(); ++a)
+    for (std::size_t b = 0; b < 4; ++b) out << ",corr_" << names[a] << '_' << names[b];
   out << ",homogeneous_chi2_per_dof\n";
   for (const GradedRun& run : runs) {
     const GradedFitResult& g = run.graded;
@@ -172,6 +174,8 @@ void write_graded_scan_table(std::ostream& out, const std::vector<GradedRun>& ru
         << format_double(run.homogeneous.load_depth_over_h);
     for (std::size_t a = 4; a < names.size(); ++a)
       out << ',' << format_double(g.parameters[a]) << ',' << format_double(g.errors[a]);
+    for (std::size_t a = 4; a < names.size(); ++a)
+      for (std::size_t b = 0; b < 4; ++b) out << ',' << format_double(g.correlation[a][b]);
     out << ',' << format_double(run.homogeneous.result.chi2_per_dof) << '\n';
   }
 }

@@ -231,7 +231,9 @@ TEST_F(Cli, OrthofitRefusesProfilesOfDifferentLoadDepths) {
 // array holds the same numbers; a row is the single-alpha graded fit of that
 // folder (the same code path, bit for bit); and since the layers are
 // homogeneous, the bulk is the truth within 3.5 stated sigma (Recovery's
-// bound) and r is 1 within 3 sigma, or at 1, the family's limit.
+// bound) and r is 1 within 3 sigma, or at 1, the family's limit.  The
+// correlations of r with the bulk are the JSON's, and those of a covariance
+// (|corr| <= 1, Cauchy-Schwarz).
 TEST_F(Cli, OrthofitScansGradedFitsOneRowPerAlpha) {
   const fs::path scan = dir_ / "scan";
   const std::string truth = " --theta -60,60 --G-over-E1 0.3 --E2-over-E1 0.6 --nu21 0.3 --tau 20";
@@ -291,6 +293,12 @@ TEST_F(Cli, OrthofitScansGradedFitsOneRowPerAlpha) {
     }
     const double ratio = std::stod(row.at("surface_ratio")), ratio_err = std::stod(row.at("surface_ratio_err"));
     EXPECT_TRUE(ratio == 1 || std::abs(ratio - 1) < 3 * ratio_err) << ratio << " +- " << ratio_err;
+    ASSERT_EQ(j[i]["parameter_order"][4], "surface_ratio");
+    for (std::size_t b = 0; b < 4; ++b) {
+      const std::string column = "corr_surface_ratio_" + j[i]["parameter_order"][b].get<std::string>();
+      EXPECT_EQ(j[i]["correlations"][4][b].get<double>(), std::stod(row.at(column))) << column;
+      EXPECT_LE(std::abs(std::stod(row.at(column))), 1.0) << column;
+    }
   }
 
   const fs::path single = dir_ / "single.json";

@@ -142,8 +142,9 @@ TEST(StudyReport, TheWeakerDropOfRlIsDecidedBeyondTwoErrors) {
 }
 
 // A graded fit's table (orthofit --scan --model graded) shows its grading's
-// parameters with their errors and the homogeneous chi2/dof beside its own;
-// the model of record's table keeps its columns.
+// parameters with their errors, the bulk parameter each is most correlated
+// with (largest |corr|, a NaN skipped), and the homogeneous chi2/dof beside
+// its own; the model of record's table keeps its columns.
 TEST(StudyReport, AGradedFitShowsItsGradingAndBothChiSquares) {
   ScratchDir dir;
   StudyParameters p = tiny(dir.file("graded"), 0.5, "");
@@ -157,15 +158,18 @@ TEST(StudyReport, AGradedFitShowsItsGradingAndBothChiSquares) {
                  "# kind: orthotropic-fit-scan\n# grading: linear\n"
                  "alpha_deg,preparation,G_over_E1,G_over_E1_err,E2_over_E1,E2_over_E1_err,nu21,nu21_err,tau_deg,"
                  "tau_deg_err,chi2_per_dof,n_points,model,load_depth_over_h,surface_ratio,surface_ratio_err,"
-                 "homogeneous_chi2_per_dof\n"
-                 "0,GG,0.41,0.01,0.8,0.02,0.2,0.01,1,1,3.5,3130,fem-graded,0,0.56,0.05,4.11\n"
-                 "10,GG,0.36,0.01,0.7,0.02,0.2,0.01,-30,1,5.25,3130,fem-graded,0,1,0.8,5.25\n");
+                 "corr_surface_ratio_G_over_E1,corr_surface_ratio_E2_over_E1,corr_surface_ratio_nu21,"
+                 "corr_surface_ratio_tau_deg,homogeneous_chi2_per_dof\n"
+                 "0,GG,0.41,0.01,0.8,0.02,0.2,0.01,1,1,3.5,3130,fem-graded,0,0.56,0.05,0.1,-0.2,0.05,-0.93,4.11\n"
+                 "10,GG,0.36,0.01,0.7,0.02,0.2,0.01,-30,1,5.25,3130,fem-graded,0,1,0.8,0.3,0.61,-0.2,nan,5.25\n");
   const std::string report = read_file(write_report(p, plan, f, "test"));
   EXPECT_NE(report.find("### GG, model graded (grading linear; the bulk's moduli)\n\n| alpha (deg) | G/E1 | E2/E1 | "
-                        "nu21 | tau (deg) | surface_ratio | chi2/dof | chi2/dof homogeneous | points |\n"
-                        "|---|---|---|---|---|---|---|---|---|\n"
-                        "| 0 | 0.410 ± 0.010 | 0.800 ± 0.020 | 0.200 ± 0.010 | 1.0 ± 1.0 | 0.560 ± 0.050 | 3.50 | 4.11 | "
-                        "3130 |"),
+                        "nu21 | tau (deg) | surface_ratio | its strongest correlation | chi2/dof | chi2/dof homogeneous | "
+                        "points |\n|---|---|---|---|---|---|---|---|---|---|\n"
+                        "| 0 | 0.410 ± 0.010 | 0.800 ± 0.020 | 0.200 ± 0.010 | 1.0 ± 1.0 | 0.560 ± 0.050 | -0.93 (tau) | "
+                        "3.50 | 4.11 | 3130 |\n"
+                        "| 10 | 0.360 ± 0.010 | 0.700 ± 0.020 | 0.200 ± 0.010 | -30.0 ± 1.0 | 1.00 ± 0.80 | 0.61 (E2/E1) | "
+                        "5.25 | 5.25 | 3130 |"),
             std::string::npos)
       << report;
   EXPECT_NE(report.find("### GG, model spectral\n\n| alpha (deg) | G/E1 | E2/E1 | nu21 | tau (deg) | chi2/dof | points |\n"
@@ -272,4 +276,6 @@ TEST(StudyReport, TheStiffAxisIsSetBesideTheAxisOfMostContacts) {
             std::string::npos)
       << report;
   EXPECT_TRUE(fs::exists(p.output_folder + "/figures/fig4_fabric_axis.png"));
+  // This summary has no Z column: Fig. 4 is left out with a one-line message, not drawn from a partial table.
+  EXPECT_FALSE(fs::exists(p.output_folder + "/figures/fig4_micro.png"));
 }

@@ -17,10 +17,13 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from granular_tables import plt, read_table, save  # noqa: E402
 
 
+# The columns of micro_summary.csv that the figures read.
+SUMMARY_COLUMNS = tuple(c + e for c in ("phi", "Z", "Z_star", "mobilisation") for e in ("", "_err")) + (
+    "mean_cos2", "mean_sin2", "mean_cos4", "mean_sin4", "lobe1_deg", "lobe2_deg", "gap1_deg", "gap2_deg")
+
+
 def num(x):
     return float(x)
-
-
 
 
 def fabric(directory, summary):
@@ -114,7 +117,7 @@ def main(argv):
         print(__doc__)
         return 0 if len(argv) == 2 else 2
     directory = argv[1]
-    _, summary = read_table(os.path.join(directory, "micro_summary.csv"))
+    _, summary = read_table(os.path.join(directory, "micro_summary.csv"), SUMMARY_COLUMNS)
     fabric(directory, summary)
     versus_alpha(directory, summary)
     profiles(directory)

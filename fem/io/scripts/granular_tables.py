@@ -12,8 +12,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def read_table(path):
-    """Returns (header dict, list of row dicts with string values)."""
+class TableError(Exception):
+    """A table without a column a figure needs; the message is one line naming the file."""
+
+
+def read_table(path, required=()):
+    """Returns (header dict, list of row dicts with string values).  Raises
+    TableError if a name of required is not among the columns."""
     header, rows, columns = {}, [], None
     with open(path, encoding="utf-8") as f:
         for line in f:
@@ -29,6 +34,9 @@ def read_table(path):
                 columns = [c.strip() for c in line.split(",")]
                 continue
             rows.append(dict(zip(columns, (x.strip() for x in line.split(",")))))
+    missing = [c for c in required if c not in (columns or [])]
+    if missing:
+        raise TableError(f"{path}: no column {', '.join(missing)}")
     return header, rows
 
 

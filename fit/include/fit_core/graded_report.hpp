@@ -38,7 +38,9 @@ void print_graded_table(std::ostream& out, const ProfileSet& data, const GradedR
 void write_graded_json(std::ostream& out, const ProfileSet& data, const GradedRun& run);
 // --scan: one row per run (sorted by the caller), the graded bulk under the
 // homogeneous scan table's columns (model fem-graded, chi2_per_dof the
-// graded fit's), then each extra parameter with its error and the
+// graded fit's), then each extra parameter with its error, the correlation
+// of each extra with each bulk parameter (corr_<extra>_<bulk>: where the two
+// are nearly degenerate, |corr| near 1, neither is determined alone) and the
 // homogeneous fit's chi2/dof.  All runs of one grading.
 void write_graded_scan_table(std::ostream& out, const std::vector<GradedRun>& runs, const std::string& command);
 // --scan --json: the array of write_graded_json of every run (data[i] is run i's input).

@@ -25,7 +25,7 @@ import sys
 TOP = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..")
 for sub in (("fem", "io", "scripts"), ("fit", "scripts"), ("dem", "analysis", "scripts")):
     sys.path.insert(0, os.path.join(TOP, *sub))
-from granular_tables import plt, read_table, save  # noqa: E402
+from granular_tables import TableError, plt, read_table, save  # noqa: E402
 import plot_micro  # noqa: E402
 import plot_modes  # noqa: E402
 import plot_profiles  # noqa: E402
@@ -138,7 +138,7 @@ def figure4(sources, figdir):
     os.makedirs(work, exist_ok=True)
     summary = []
     for s in sorted(micro, key=lambda s: (s["preparation"], num(s["alpha_deg"]))):
-        summary += read_table(os.path.join(s["path"], "micro_summary.csv"))[1]
+        summary += read_table(os.path.join(s["path"], "micro_summary.csv"), plot_micro.SUMMARY_COLUMNS)[1]
     write_table(os.path.join(work, "micro_summary.csv"), {"kind": "micro-summary"}, summary)
     plot_micro.versus_alpha(work, summary)
     shutil.move(os.path.join(work, "micro_alpha.png"), os.path.join(figdir, "fig4_micro.png"))
@@ -261,7 +261,7 @@ def figure_graded(sources, figdir):
     standard = {"alpha_deg", "preparation", "G_over_E1", "E2_over_E1", "nu21", "tau_deg", "chi2_per_dof",
                 "n_points", "model", "load_depth_over_h", "homogeneous_chi2_per_dof"}
     extras = sorted({c for _, (_, t) in tables for c in (t[0] if t else {})
-                     if c not in standard and not c.endswith("_err")})
+                     if c not in standard and not c.endswith("_err") and not c.startswith("corr_")})
     fig, axes = plt.subplots(1, 1 + len(extras), figsize=(5.5 * (1 + len(extras)), 4), constrained_layout=True,
                              squeeze=False)
     axes = axes[0]
@@ -295,15 +295,16 @@ def main(argv):
     header, sources = read_table(argv[1])
     figdir = argv[2]
     os.makedirs(figdir, exist_ok=True)
-    critical(sources, figdir)
-    figure1(sources, header, figdir)
-    figure3(sources, figdir)
-    figure_graded(sources, figdir)
-    compare(sources, figdir)
-    figure_fabric_axis(sources, figdir)
-    figure4(sources, figdir)
-    figure5(sources, figdir)
-    return 0
+    # A figure whose tables lack a column is left out in one line; the others are still drawn.
+    failed = 0
+    for figure in (critical, lambda s, d: figure1(s, header, d), figure3, figure_graded, compare, figure_fabric_axis,
+                   figure4, figure5):
+        try:
+            figure(sources, figdir)
+        except TableError as e:
+            print(f"study_figures: a figure not drawn: {e}", file=sys.stderr)
+            failed += 1
+    return 1 if failed else 0
 
 
 if __name__ == "__main__":

@@ -138,7 +138,8 @@ MeanError modes_column(const Table& t, const std::string& column) {
 std::string verdict(bool measured, bool agrees) { return !measured ? "not measured" : agrees ? "agrees" : "differs"; }
 
 // The extra parameters of a graded fit's table (orthofit --scan --model
-// graded): its columns beyond the homogeneous table's, errors aside.
+// graded): its columns beyond the homogeneous table's, errors and
+// correlations aside.
 std::vector<std::string> grading_columns(const Table& t) {
   static const std::set<std::string> standard{"alpha_deg",  "preparation", "G_over_E1", "E2_over_E1", "nu21",
                                               "tau_deg",    "chi2_per_dof", "n_points", "model", "load_depth_over_h",
@@ -146,9 +147,27 @@ std::vector<std::string> grading_columns(const Table& t) {
   std::vector<std::string> out;
   if (t.rows.empty()) return out;
   for (const auto& [column, value] : t.rows.front())
-    if (!standard.count(column) && !(column.size() > 4 && column.compare(column.size() - 4, 4, "_err") == 0))
+    if (!standard.count(column) && !(column.size() > 4 && column.compare(column.size() - 4, 4, "_err") == 0) &&
+        column.rfind("corr_", 0) != 0)
       out.push_back(column);
   return out;
+}
+
+// "0.97 (tau)": the bulk parameter most correlated with a grading parameter
+// in row i, and the correlation (columns corr_<extra>_<bulk>).
+std::string strongest_bulk_correlation(const Table& t, std::size_t i, const std::string& extra) {
+  static const std::pair<const char*, const char*> bulk[] = {
+      {"G_over_E1", "G/E1"}, {"E2_over_E1", "E2/E1"}, {"nu21", "nu21"}, {"tau_deg", "tau"}};
+  double strongest = nan_value;
+  const char* name = "";
+  for (const auto& [column, label] : bulk) {
+    const double c = t.number(i, "corr_" + extra + "_" + column);
+    if (std::isfinite(c) && (!std::isfinite(strongest) || std::abs(c) > std::abs(strongest))) {
+      strongest = c;
+      name = label;
+    }
+  }
+  return std::isfinite(strongest) ? fixed(strongest, 2) + " (" + name + ")" : "n/a";
 }
 
 // A statement that one measured number exceeds another ("a weaker drop than
@@ -587,9 +606,9 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
       o << "### " << key.first << ", model " << key.second;
       if (graded) o << " (grading " << t.header.at("grading") << "; the bulk's moduli)";
       o << "\n\n| alpha (deg) | G/E1 | E2/E1 | nu21 | tau (deg) |";
-      for (const auto& e : extras) o << " " << e << " |";
+      for (const auto& e : extras) o << " " << e << " |" << (graded ? " its strongest correlation |" : "");
       o << " chi2/dof |" << (graded ? " chi2/dof homogeneous |" : "") << " points |\n|---|---|---|---|---|";
-      for (std::size_t k = 0; k < extras.size() + (graded ? 3 : 2); ++k) o << "---|";
+      for (std::size_t k = 0; k < extras.size() * (graded ? 2 : 1) + (graded ? 3 : 2); ++k) o << "---|";
       o << "\n";
       for (std::size_t i : by_alpha(t)) {
         o << "| " << format_double(t.number(i, "alpha_deg")) << " | "
@@ -597,7 +616,10 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
           << with_error(t.number(i, "E2_over_E1"), t.number(i, "E2_over_E1_err")) << " | "
           << with_error(t.number(i, "nu21"), t.number(i, "nu21_err")) << " | "
           << with_error(t.number(i, "tau_deg"), t.number(i, "tau_deg_err")) << " | ";
-        for (const auto& e : extras) o << with_error(t.number(i, e), t.number(i, e + "_err")) << " | ";
+        for (const auto& e : extras) {
+          o << with_error(t.number(i, e), t.number(i, e + "_err")) << " | ";
+          if (graded) o << strongest_bulk_correlation(t, i, e) << " | ";
+        }
         o << fixed(t.number(i, "chi2_per_dof"), 2) << " | ";
         if (graded) o << fixed(t.number(i, "homogeneous_chi2_per_dof"), 2) << " | ";
         o << format_double(t.number(i, "n_points")) << " |\n";
@@ -605,8 +627,9 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
       if (graded)
         o << "\nThe layer's moduli E1, E2, G scale with the height by the grading's parameters (linear: r + (1 - r) "
              "depth, r the surface's over the base's; r = 1 is the homogeneous layer, the family's limit); nu21 "
-             "and tau are the same at every height. 'chi2/dof homogeneous' is the homogeneous FE fit's on the same "
-             "mesh.\n";
+             "and tau are the same at every height. 'its strongest correlation' is the bulk parameter most "
+             "correlated with the grading's in the fit's covariance: near +-1 the data fix only a combination of "
+             "the two, and neither alone. 'chi2/dof homogeneous' is the homogeneous FE fit's on the same mesh.\n";
       o << "\n";
     }
     if (!r.fits.empty()) write_jackknife_section(o, r, root);
