@@ -41,6 +41,7 @@ struct Settings {
   std::string json, plot, profiles_out, table;
   std::string grading = "surface", residuals;  // --model graded
   bool scan = false, independent_noise = false, quiet = false, model_given = false;
+  bool profile = false;  // --model graded: chi2 profiles of the grading's parameters
   std::optional<double> load_depth_over_h;  // --load-depth-over-h: instead of the headers'
   unsigned long seed = 1;
   int starts = 0, screen = 0;
@@ -190,7 +191,7 @@ GradedRun graded_run(const ProfileSet& data, const Settings& s, const std::strin
   FitRun inputs;
   report_inputs(data, inputs);
   const FitOptions options = fit_options(s);
-  GradedRun run = fit_graded_layer(data, GradingFamily::named(s.grading), options);
+  GradedRun run = fit_graded_layer(data, GradingFamily::named(s.grading), options, s.profile);
   run.homogeneous.sum_rules = inputs.sum_rules;
   describe_run(run.homogeneous, data, options, s, command);
   print_table(std::cout, run.homogeneous);
@@ -354,6 +355,10 @@ int main(int argc, char** argv) {
                s.model);
     cli.option("grading", "--model graded: surface (delta, stiffness), surface-shear (delta, stiffness, shear) or "
                "power (exponent, d0) or linear (surface_ratio)", s.grading);
+    cli.flag("profile",
+             "--model graded: also profile chi2 along each grading parameter (the others refitted at each value) for "
+             "its interval, where chi2 rises by one stated error's worth; about as many FE solves again",
+             s.profile);
     cli.option("residuals", "--model graded: write the residuals of both fits per theta and t to this CSV", s.residuals);
     cli.option("json", "write the fit result as JSON to this file", s.json);
     cli.option("plot", "write a PNG figure (data with error bars and the fit; --scan: parameters vs alpha)", s.plot);
@@ -378,8 +383,8 @@ int main(int argc, char** argv) {
     }
     if (s.model != "spectral" && s.model != "fem" && s.model != "spectral+fem" && s.model != "graded")
       throw UsageError("--model must be spectral, fem, spectral+fem or graded, got '" + s.model + "'");
-    if (s.model != "graded" && (cli.given("grading") || cli.given("residuals")))
-      throw UsageError("--grading and --residuals are for --model graded");
+    if (s.model != "graded" && (cli.given("grading") || cli.given("residuals") || s.profile))
+      throw UsageError("--grading, --residuals and --profile are for --model graded");
     if (s.model == "graded") {
       const auto names = GradingFamily::names();
       if (std::find(names.begin(), names.end(), s.grading) == names.end())

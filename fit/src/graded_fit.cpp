@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 namespace granular {
@@ -29,7 +30,7 @@ GradingFamily GradingFamily::named(const std::string& name) {
   if (name == "surface") f.extras_ = {delta, stiffness};
   else if (name == "surface-shear") f.extras_ = {delta, stiffness, {"shear", Range::positive, {0.5, 1.5}}};
   else if (name == "power") f.extras_ = {{"exponent", Range::free, {0.25, 1.0}}, {"d0", Range::positive, {0.05, 0.3}}};
-  else if (name == "linear") f.extras_ = {{"surface_ratio", Range::unit, {0.3, 0.6, 0.9}}};
+  else if (name == "linear") f.extras_ = {{"surface_ratio", Range::ratio, {0.3, 0.6, 0.9}}};
   else throw std::invalid_argument("unknown grading '" + name + "' (surface, surface-shear, power or linear)");
   return f;
 }
@@ -49,7 +50,8 @@ GradedMaterial GradingFamily::material(const OrthotropicMaterial& bulk, const st
 
 double GradingFamily::to_search(std::size_t i, double v) const {
   switch (extras_.at(i).range) {
-    case Range::unit: return std::log(v / (1 - v));
+    case Range::unit:
+    case Range::ratio: return std::log(v / (1 - v));
     case Range::positive: return std::log(v);
     case Range::free: break;
   }
@@ -58,7 +60,8 @@ double GradingFamily::to_search(std::size_t i, double v) const {
 
 double GradingFamily::from_search(std::size_t i, double y) const {
   switch (extras_.at(i).range) {
-    case Range::unit: return 1 / (1 + std::exp(-y));
+    case Range::unit:
+    case Range::ratio: return 1 / (1 + std::exp(-y));
     case Range::positive: return std::exp(y);
     case Range::free: break;
   }
@@ -67,6 +70,32 @@ double GradingFamily::from_search(std::size_t i, double y) const {
 
 double GradingFamily::difference_step(std::size_t i, double v) const {
   return extras_.at(i).range == Range::free ? 1e-3 * std::max(0.1, std::abs(v)) : 1e-3 * v;
+}
+
+namespace {
+// A profile's nearest approach to a fraction's open ends.
+constexpr double fraction_margin = 1e-3;
+}  // namespace
+
+double GradingFamily::profile_step(std::size_t i, double v, double step, int direction) const {
+  const double to = v + (direction < 0 ? -step : step);
+  switch (extras_.at(i).range) {
+    case Range::unit: return std::clamp(to, fraction_margin, 1 - fraction_margin);
+    case Range::ratio: return std::clamp(to, fraction_margin, 1.0);
+    case Range::positive: return std::clamp(to, v / 2, 2 * v);
+    case Range::free: break;
+  }
+  return to;
+}
+
+bool GradingFamily::at_range_end(std::size_t i, double v, int direction) const {
+  switch (extras_.at(i).range) {
+    case Range::unit: return direction < 0 ? v <= fraction_margin : v >= 1 - fraction_margin;
+    case Range::ratio: return direction < 0 ? v <= fraction_margin : v >= 1;
+    case Range::positive:
+    case Range::free: break;
+  }
+  return false;
 }
 
 std::vector<std::vector<double>> GradingFamily::start_grid() const {
@@ -171,6 +200,11 @@ GradedFitResult GradedFit::fit(ProfileMisfit& misfit, const OrthotropicMaterial&
     for (long k = 0; k < J.rows(); ++k) J(k, long(a)) = (r_plus[std::size_t(k)] - r_minus[std::size_t(k)]) / (2 * h[a]);
   }
   const ParameterCovariance pc = parameter_covariance(J, misfit, options_.correlated_noise, r.chi2);
+  for (std::size_t a = 0; a < n_parameters; ++a) {
+    const double curvature = pc.curvature_inverse(long(a), long(a));
+    r.profile_threshold.push_back(curvature > 0 ? pc.covariance(long(a), long(a)) / curvature
+                                                : std::numeric_limits<double>::quiet_NaN());
+  }
 
   r.family = family_.name();
   r.parameter_names = {parameter_names.begin(), parameter_names.end()};
@@ -196,6 +230,111 @@ GradedFitResult GradedFit::fit(ProfileMisfit& misfit, const OrthotropicMaterial&
   r.model_seconds = misfit.model_seconds() - model_seconds_before;
   r.seconds = seconds_since(start);
   return r;
+}
+
+namespace {
+// Where a chi2 profile, ascending in value and with its minimum at m, rises
+// by `threshold` on the side `direction`: linear interpolation of the signed
+// square root of the rise (exact for a quadratic profile).  nullopt: no
+// point of that side rises that far.
+std::optional<double> crossing(const std::vector<double>& v, const std::vector<double>& c, std::size_t m, double chi2_min,
+                               double threshold, int direction) {
+  const double target = std::sqrt(threshold);
+  for (long j = long(m) + direction; j >= 0 && j < long(v.size()); j += direction) {
+    const double u = std::sqrt(c[std::size_t(j)] - chi2_min);
+    if (u < target) continue;
+    const std::size_t inner = std::size_t(j - direction);
+    const double u_inner = std::sqrt(std::max(0.0, c[inner] - chi2_min));
+    return v[inner] + (v[std::size_t(j)] - v[inner]) * (target - u_inner) / (u - u_inner);
+  }
+  return std::nullopt;
+}
+}  // namespace
+
+ExtraProfile GradedFit::profile(ProfileMisfit& misfit, const GradedFitResult& optimum, std::size_t extra) const {
+  const std::size_t n_extra = family_.n_extra(), index = 4 + extra, n_free = 3 + n_extra;
+  if (extra >= n_extra) throw std::invalid_argument("grading '" + family_.name() + "' has no extra parameter " + std::to_string(extra));
+  if (optimum.parameters.size() != 4 + n_extra || optimum.profile_threshold.size() != 4 + n_extra)
+    throw std::invalid_argument("graded profile: the optimum is not a fit of grading '" + family_.name() + "'");
+  const std::size_t evaluations_before = misfit.evaluations();
+  ExtraProfile out;
+  out.parameter = family_.extra_name(extra);
+  out.index = index;
+  // Without a curvature (an unidentifiable fit) the rise of one error is unknown: the raw rise of 1.
+  out.threshold = std::isfinite(optimum.profile_threshold[index]) ? optimum.profile_threshold[index] : 1.0;
+
+  // Free coordinates: the bulk's admissible ones, then the other extras' search coordinates.
+  auto material_at_free = [&](const Eigen::VectorXd& z, double value) {
+    std::vector<double> extras(n_extra);
+    for (std::size_t k = 0, free = 4; k < n_extra; ++k)
+      extras[k] = k == extra ? value : family_.from_search(k, z[long(free++)]);
+    return family_.material(material_at({{z[0], z[1], z[2], z[3]}}), extras);
+  };
+  Eigen::VectorXd z0 = Eigen::VectorXd::Zero(long(n_free));
+  const SearchPoint x = search_point_of(material_of({{optimum.parameters[0], optimum.parameters[1],
+                                                       optimum.parameters[2], optimum.parameters[3]}}));
+  for (int a = 0; a < 4; ++a) z0[a] = x[std::size_t(a)];
+  for (std::size_t k = 0, free = 4; k < n_extra; ++k)
+    if (k != extra) z0[long(free++)] = family_.to_search(k, optimum.parameters[4 + k]);
+
+  const double v_hat = optimum.parameters[index], chi2_hat = optimum.chi2;
+  std::vector<std::pair<double, double>> points{{v_hat, chi2_hat}};
+  const double error = optimum.errors[index];
+  const double first_step = std::isfinite(error) && error > 0 ? error : 0.05 * std::max(0.1, std::abs(v_hat));
+  const int budget = 20 * int(n_free);
+  for (int direction : {-1, 1}) {
+    Eigen::VectorXd z = z0;
+    double v = v_hat, step = first_step;
+    for (int n = 0; n < 12 && !family_.at_range_end(extra, v, direction); ++n, step *= 1.6) {
+      const double next = family_.profile_step(extra, v, step, direction);
+      if (next == v) break;
+      const ResidualFunction residuals = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd {
+        try {
+          const auto r = misfit.residuals(material_at_free(y, next));
+          return Eigen::Map<const Eigen::VectorXd>(r.data(), long(r.size()));
+        } catch (const std::exception&) {
+          return Eigen::VectorXd::Constant(long(misfit.n_residuals()), std::numeric_limits<double>::quiet_NaN());
+        }
+      };
+      Eigen::VectorXd fitted;
+      double c = failed_chi2;
+      try {
+        fitted = levenberg_marquardt(residuals, z, 1e-6, budget, [&] { return misfit.evaluations(); });
+        c = misfit.chi2(material_at_free(fitted, next));
+      } catch (const std::exception&) {
+      }
+      if (!(std::isfinite(c) && c < failed_chi2)) break;  // the model cannot go further this way
+      z = fitted;
+      v = next;
+      points.emplace_back(v, c);
+      if (c - chi2_hat >= 4 * out.threshold) break;
+    }
+  }
+  std::sort(points.begin(), points.end());
+  for (const auto& [v, c] : points) {
+    out.values.push_back(v);
+    out.chi2.push_back(c);
+  }
+  const std::size_t m = std::size_t(std::min_element(out.chi2.begin(), out.chi2.end()) - out.chi2.begin());
+  out.chi2_min = out.chi2[m];
+  const auto low = crossing(out.values, out.chi2, m, out.chi2_min, out.threshold, -1);
+  const auto high = crossing(out.values, out.chi2, m, out.chi2_min, out.threshold, 1);
+  out.low_open = !low;
+  out.high_open = !high;
+  out.low = low.value_or(out.values.front());
+  out.high = high.value_or(out.values.back());
+  out.evaluations = misfit.evaluations() - evaluations_before;
+  if (options_.progress) {
+    std::string line = "graded (" + family_.name() + "): profile of " + out.parameter + ": [" + format_double(out.low) +
+                       (out.low_open ? " or below" : "") + ", " + format_double(out.high) + (out.high_open ? " or above" : "") +
+                       "] where chi2 rises by " + format_double(out.threshold) + ", " + std::to_string(out.values.size()) +
+                       " points, " + std::to_string(out.evaluations) + " evaluations";
+    if (out.chi2_min < chi2_hat)
+      line += "; the profile found chi2 " + format_double(chi2_hat - out.chi2_min) + " below the optimum at " +
+              out.parameter + " = " + format_double(out.values[m]);
+    options_.progress(line);
+  }
+  return out;
 }
 
 }  // namespace granular

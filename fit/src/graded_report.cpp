@@ -18,9 +18,15 @@ using json = nlohmann::ordered_json;
 json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 std::string header_comment(const std::string& key, const std::string& value) { return "# " + key + ": " + value + "\n"; }
+
+// Which bounds of a profile interval are open: "low", "high", "both" or "".
+std::string open_sides(const ExtraProfile& p) {
+  return p.low_open && p.high_open ? "both" : p.low_open ? "low" : p.high_open ? "high" : "";
+}
 }  // namespace
 
-GradedRun fit_graded_layer(const ProfileSet& data, const GradingFamily& family, const FitOptions& options) {
+GradedRun fit_graded_layer(const ProfileSet& data, const GradingFamily& family, const FitOptions& options,
+                           bool profile) {
   if (!fe_model_available()) throw std::invalid_argument("the graded fit needs the FE model (deal.II build)");
   ProfileMisfit fem(data, layer_model_factory("fem")), spectral(data, layer_model_factory("spectral"));
   const OrthotropicFit homogeneous(options);
@@ -32,6 +38,8 @@ GradedRun fit_graded_layer(const ProfileSet& data, const GradingFamily& family, 
   const GradedMaterial optimum = graded.material(run.graded.parameters);
   run.graded_residuals = fem.residuals(optimum);
   run.fitted = fem.model_profiles(optimum);
+  if (profile)
+    for (std::size_t i = 0; i < family.n_extra(); ++i) run.profiles.push_back(graded.profile(fem, run.graded, i));
   for (Profile& p : run.fitted) {
     p.header.set("source", "fem");
     p.header.set("grading", optimum.describe());
@@ -76,7 +84,19 @@ void print_graded_table(std::ostream& out, const ProfileSet& data, const GradedR
   }
   std::snprintf(line, sizeof line, "  %zu FE evaluations, %.1f s (%.1f s in the model)\n", g.evaluations, g.seconds,
                 g.model_seconds);
-  out << line << "chi2 per point by theta (homogeneous -> graded):\n";
+  out << line;
+  for (const ExtraProfile& p : run.profiles) {
+    std::snprintf(line, sizeof line, "  profile of %s: [%.5f%s, %.5f%s], where chi2 rises by %.3f (one stated error); %zu FE evaluations\n",
+                  p.parameter.c_str(), p.low, p.low_open ? " or below" : "", p.high, p.high_open ? " or above" : "",
+                  p.threshold, p.evaluations);
+    out << line;
+    for (std::size_t k = 0; k < p.values.size(); ++k) {
+      std::snprintf(line, sizeof line, "    %-11s %10.5f  chi2 - min %12.3f\n", p.parameter.c_str(), p.values[k],
+                    p.chi2[k] - p.chi2_min);
+      out << line;
+    }
+  }
+  out << "chi2 per point by theta (homogeneous -> graded):\n";
   for (const ResidualSummary& s : residual_summary(data, run)) {
     std::snprintf(line, sizeof line, "  theta %+5.0f  sigma_nn %6.2f -> %6.2f   sigma_tn %6.2f -> %6.2f\n", s.theta_deg,
                   s.homogeneous_nn, s.graded_nn, s.homogeneous_tn, s.graded_tn);
@@ -114,6 +134,16 @@ void write_graded_json(std::ostream& out, const ProfileSet& data, const GradedRu
   j["correlations"] = corr;
   j["covariance"] = cov;
   j["identifiable"] = g.identifiable;
+  json profiles = json::array();
+  for (const ExtraProfile& p : run.profiles) {
+    json points = json::array();
+    for (std::size_t k = 0; k < p.values.size(); ++k)
+      points.push_back({{"value", p.values[k]}, {"chi2", p.chi2[k]}, {"delta_chi2", p.chi2[k] - p.chi2_min}});
+    profiles.push_back({{"parameter", p.parameter}, {"threshold", p.threshold}, {"low", p.low}, {"high", p.high},
+                        {"low_open", p.low_open}, {"high_open", p.high_open}, {"chi2_min", p.chi2_min},
+                        {"evaluations", p.evaluations}, {"points", points}});
+  }
+  if (!run.profiles.empty()) j["profiles"] = profiles;
   j["start_extras"] = g.start_extras;
   j["start_chi2"] = g.start_chi2;
   j["evaluations"] = g.evaluations;
@@ -164,6 +194,10 @@ void write_graded_scan_table(std::ostream& out, const std::vector<GradedRun>& ru
   for (std::size_t a = 4; a < names.size(); ++a) out << ',' << names[a] << ',' << names[a] << "_err";
   for (std::size_t a = 4; a < names.size(); ++a)
     for (std::size_t b = 0; b < 4; ++b) out << ",corr_" << names[a] << '_' << names[b];
+  const bool profiled = !runs.empty() && !runs.front().profiles.empty();
+  if (profiled)
+    for (std::size_t a = 4; a < names.size(); ++a)
+      for (const char* column : {"_profile_low", "_profile_high", "_profile_open", "_profile_threshold"}) out << ',' << names[a] << column;
   out << ",homogeneous_chi2_per_dof\n";
   for (const GradedRun& run : runs) {
     const GradedFitResult& g = run.graded;
@@ -176,6 +210,11 @@ void write_graded_scan_table(std::ostream& out, const std::vector<GradedRun>& ru
       out << ',' << format_double(g.parameters[a]) << ',' << format_double(g.errors[a]);
     for (std::size_t a = 4; a < names.size(); ++a)
       for (std::size_t b = 0; b < 4; ++b) out << ',' << format_double(g.correlation[a][b]);
+    if (run.profiles.size() != (profiled ? names.size() - 4 : 0))
+      throw std::invalid_argument("write_graded_scan_table: runs profiled and not");
+    for (const ExtraProfile& p : run.profiles)
+      out << ',' << format_double(p.low) << ',' << format_double(p.high) << ',' << open_sides(p) << ','
+          << format_double(p.threshold);
     out << ',' << format_double(run.homogeneous.result.chi2_per_dof) << '\n';
   }
 }

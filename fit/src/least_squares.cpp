@@ -81,6 +81,7 @@ ParameterCovariance parameter_covariance(const Eigen::MatrixXd& J, const Profile
   const double dof = double(misfit.n_residuals()) - double(p);
   if (!misfit.data().weighted() && dof > 0) C *= chi2 / dof;
   out.covariance = C;
+  out.curvature_inverse = A_inv;
   return out;
 }
 

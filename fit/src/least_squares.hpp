@@ -31,6 +31,9 @@ Parameters moduli_difference_steps(const Parameters& p);
 
 struct ParameterCovariance {
   Eigen::MatrixXd covariance;
+  // (J^T J)^-1, the inverse curvature of chi2 / 2: a profile of chi2 along
+  // parameter i rises by (dx)^2 / [this]_ii near the optimum.
+  Eigen::MatrixXd curvature_inverse;
   bool identifiable = true;  // false when J^T J is singular
   Eigen::VectorXd weakest;   // eigenvector of the smallest eigenvalue of J^T J
 };

@@ -233,7 +233,8 @@ TEST_F(Cli, OrthofitRefusesProfilesOfDifferentLoadDepths) {
 // homogeneous, the bulk is the truth within 3.5 stated sigma (Recovery's
 // bound) and r is 1 within 3 sigma, or at 1, the family's limit.  The
 // correlations of r with the bulk are the JSON's, and those of a covariance
-// (|corr| <= 1, Cauchy-Schwarz).
+// (|corr| <= 1, Cauchy-Schwarz).  --profile adds r's profile interval, which
+// holds r and stays in (0, 1], to the table and the JSON alike.
 TEST_F(Cli, OrthofitScansGradedFitsOneRowPerAlpha) {
   const fs::path scan = dir_ / "scan";
   const std::string truth = " --theta -60,60 --G-over-E1 0.3 --E2-over-E1 0.6 --nu21 0.3 --tau 20";
@@ -243,8 +244,8 @@ TEST_F(Cli, OrthofitScansGradedFitsOneRowPerAlpha) {
                 .exit_code, 0);
   const fs::path table = dir_ / "graded.csv", json_path = dir_ / "graded.json";
   const CommandResult r = run(std::string(ORTHOFIT_EXE) + " --scan " + scan.string() +
-                              " --model graded --grading linear --quiet --table " + table.string() + " --json " +
-                              json_path.string());
+                              " --model graded --grading linear --profile --quiet --table " + table.string() +
+                              " --json " + json_path.string());
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
 
   std::ifstream in(table);
@@ -299,6 +300,19 @@ TEST_F(Cli, OrthofitScansGradedFitsOneRowPerAlpha) {
       EXPECT_EQ(j[i]["correlations"][4][b].get<double>(), std::stod(row.at(column))) << column;
       EXPECT_LE(std::abs(std::stod(row.at(column))), 1.0) << column;
     }
+    // The profile interval holds the optimum; the table's columns are the JSON's numbers.
+    const auto& profile = j[i]["profiles"][0];
+    ASSERT_EQ(profile["parameter"], "surface_ratio");
+    const double low = std::stod(row.at("surface_ratio_profile_low")), high = std::stod(row.at("surface_ratio_profile_high"));
+    EXPECT_EQ(profile["low"].get<double>(), low);
+    EXPECT_EQ(profile["high"].get<double>(), high);
+    EXPECT_EQ(profile["threshold"].get<double>(), std::stod(row.at("surface_ratio_profile_threshold")));
+    EXPECT_LE(low, ratio);
+    EXPECT_GE(high, ratio);
+    EXPECT_LE(high, 1.0);
+    const std::string open = row.at("surface_ratio_profile_open");
+    EXPECT_EQ(profile["low_open"].get<bool>(), open == "low" || open == "both") << open;
+    EXPECT_EQ(profile["high_open"].get<bool>(), open == "high" || open == "both") << open;
   }
 
   const fs::path single = dir_ / "single.json";
@@ -307,7 +321,12 @@ TEST_F(Cli, OrthofitScansGradedFitsOneRowPerAlpha) {
                 .exit_code, 0);
   std::ifstream sin(single);
   const nlohmann::json one = nlohmann::json::parse(sin);
+  // Unprofiled, the same optimum (the profile comes after it), and no profile.
   for (const char* key : {"G_over_E1", "E2_over_E1", "nu21", "tau_deg", "surface_ratio", "chi2_per_dof"})
     EXPECT_EQ(one[key], j[1][key]) << key;
+  EXPECT_FALSE(one.contains("profiles"));
+  const CommandResult misuse = run(std::string(ORTHOFIT_EXE) + " " + (scan / "a").string() + " --profile --quiet");
+  EXPECT_EQ(misuse.exit_code, 2);
+  EXPECT_NE(misuse.err.find("--profile are for --model graded"), std::string::npos) << misuse.err;
 }
 #endif

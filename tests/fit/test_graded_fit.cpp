@@ -1,6 +1,7 @@
-// The graded fit (FE only): its search coordinates, and the recovery of a
-// known surface layer from noisy synthetic profiles, started from the
-// homogeneous optimum, within the stated (sandwich) errors.
+// The graded fit (FE only): its search coordinates, the recovery of a known
+// surface layer from noisy synthetic profiles, started from the homogeneous
+// optimum, within the stated (sandwich) errors, and the chi2 profile of the
+// linear grading's r.
 #include "fit_core/fit_models.hpp"
 #include "fit_core/graded_fit.hpp"
 #include "fit_core/synthetic_profiles.hpp"
@@ -40,7 +41,17 @@ TEST(GradingFamily, SearchCoordinatesRoundTripAndStayInRange) {
   ASSERT_EQ(linear.from_search(0, 40), 1.0);
   EXPECT_EQ(linear.material({0.3, 0.6, 0.3, 20}, {1.0}).describe(),
             GradedMaterial::homogeneous({0.3, 0.6, 0.3, 20}).describe());
+  // A profile walks r up to the homogeneous layer itself, a thickness and a
+  // factor only as far as their ranges allow.
+  EXPECT_EQ(linear.profile_step(0, 0.95, 0.1, +1), 1.0);
+  EXPECT_TRUE(linear.at_range_end(0, 1.0, +1));
+  EXPECT_FALSE(linear.at_range_end(0, 1.0, -1));
+  EXPECT_EQ(linear.profile_step(0, 0.05, 0.1, -1), 1e-3);
   const GradingFamily surface = GradingFamily::named("surface");
+  EXPECT_EQ(surface.profile_step(0, 0.95, 0.1, +1), 0.999);
+  EXPECT_TRUE(surface.at_range_end(0, 0.999, +1));
+  EXPECT_EQ(surface.profile_step(1, 0.4, 1.0, -1), 0.2);  // stiffness: at most halved per step
+  EXPECT_EQ(surface.profile_step(1, 0.4, 0.1, +1), 0.5);
   EXPECT_EQ(surface.start_grid().size(), 6u);
   EXPECT_EQ(surface.material({0.3, 0.6, 0.3, 20}, {0.1, 0.4}).describe(),
             GradedMaterial::surface_layer({0.3, 0.6, 0.3, 20}, 0.1, 0.4).describe());
@@ -108,5 +119,83 @@ TEST(GradedFit, RecoversASurfaceLayerFromTheHomogeneousOptimum) {
   EXPECT_GT(r.chi2_per_dof, 0.5);
   EXPECT_TRUE(r.identifiable);
   EXPECT_LE(r.evaluations, 6u * 40u + 6u + 12u);  // the budget, the start grid, the Jacobian
+}
+
+namespace {
+
+struct LinearGradingCase {
+  FitResult homogeneous;
+  GradedFitResult graded;
+  ExtraProfile profile;
+};
+
+// Synthetic profiles of a linearly graded layer (surface over base r_true),
+// fitted homogeneous, then graded 'linear', then profiled along r.
+LinearGradingCase fit_and_profile_linear(double r_true, double realization_noise, unsigned long seed) {
+  const OrthotropicMaterial bulk{0.3, 0.6, 0.3, 20};
+  SyntheticProfileOptions o;
+  o.material = bulk;
+  o.seed = seed;
+  o.realization_noise = realization_noise;
+  o.theta_deg = {-60, 0, 60};
+  LayerGeometry g;
+  g.width_over_h = o.width_over_h;
+  FiniteElementLayer generator(g, coarse());
+  const GradingFamily linear = GradingFamily::named("linear");
+  const ProfileSet data(make_synthetic_profiles(generator, linear.material(bulk, {r_true}), o, "test"),
+                        {"theta-60", "theta+0", "theta+60"});
+  const LayerModelFactory fem_factory = [](const LayerGeometry& geometry) -> std::unique_ptr<LayerModel> {
+    return std::make_unique<FiniteElementLayer>(geometry, coarse());
+  };
+  ProfileMisfit fem(data, fem_factory), spectral(data, layer_model_factory("spectral"));
+  LinearGradingCase c;
+  c.homogeneous = OrthotropicFit().fit(fem, spectral);
+  const GradedFit fit(linear);
+  c.graded = fit.fit(fem, c.homogeneous.material);
+  c.profile = fit.profile(fem, c.graded, 0);
+  std::printf("[ figures  ] r = %.4f +- %.4f, profile [%.4f, %.4f] at a rise of %.3f, %zu points, %zu evaluations\n",
+              c.graded.parameters[4], c.graded.errors[4], c.profile.low, c.profile.high, c.profile.threshold,
+              c.profile.values.size(), c.profile.evaluations);
+  return c;
+}
+
+}  // namespace
+
+// With little noise a correctly modelled fit is in its quadratic regime: the
+// profile-likelihood interval is then the Gauss-Newton one (Wilks; e.g.
+// Pawitan, "In All Likelihood", sec. 9.4), r_hat -+ the stated error on
+// both sides, whatever the noise's correlation, since the threshold is the
+// rise of one stated error.  Measured (seed 3): r = 0.524 +- 0.022, the
+// interval's sides 0.97 and 1.00 errors (set: within 10 %).
+TEST(GradedFit, ProfileOfSmallNoiseIsTheGaussNewtonInterval) {
+  const LinearGradingCase c = fit_and_profile_linear(0.5, 0.015, 3);
+  const double r = c.graded.parameters[4], error = c.graded.errors[4];
+  ASSERT_TRUE(std::isfinite(error) && error > 0);
+  EXPECT_LT(std::abs(r - 0.5), 3.5 * error);
+  ASSERT_FALSE(c.profile.low_open);
+  ASSERT_FALSE(c.profile.high_open);
+  EXPECT_NEAR((r - c.profile.low) / error, 1.0, 0.1);
+  EXPECT_NEAR((c.profile.high - r) / error, 1.0, 0.1);
+  // The optimum is the profile's minimum, and the threshold is the sandwich's
+  // inflation of (J^T J)^-1: above 1 for kernel-correlated noise.
+  EXPECT_GE(c.profile.chi2_min, c.graded.chi2 * (1 - 1e-9));
+  EXPECT_GT(c.profile.threshold, 1.0);
+  EXPECT_TRUE(std::is_sorted(c.profile.values.begin(), c.profile.values.end()));
+}
+
+// On a homogeneous layer the profile walks to r = 1, where the linear family
+// is the homogeneous layer: its chi2 there is the homogeneous FE fit's, found
+// by another search (BOBYQA on the spectral model, then the FE polish) from
+// another start.  Measured (seed 5): 923.796656 and 923.796669, 1.4e-8 apart
+// relatively (set: 1e-6).
+TEST(GradedFit, ProfileEndsAtTheHomogeneousFitWhereTheRatioIsOne) {
+  const LinearGradingCase c = fit_and_profile_linear(1.0, 0.15, 5);
+  ASSERT_EQ(c.profile.values.back(), 1.0);
+  const double chi2_at_one = c.profile.chi2.back();
+  std::printf("[ figures  ] chi2 at r = 1: profile %.6f, homogeneous fit %.6f\n", chi2_at_one, c.homogeneous.chi2);
+  EXPECT_NEAR(chi2_at_one, c.homogeneous.chi2, 1e-6 * c.homogeneous.chi2);
+  EXPECT_EQ(c.profile.high_open, chi2_at_one - c.profile.chi2_min < c.profile.threshold);
+  // The truth lies within three stated errors' worth of rise.
+  EXPECT_LT(chi2_at_one - c.profile.chi2_min, 9 * c.profile.threshold);
 }
 #endif

@@ -6,7 +6,9 @@ of the three fits of its sets (recomputed here), their ratio, a header with
 command, version and seed; an ensemble of one static packing left out; a
 rerun fits nothing again; a folder that is not a fit stage is refused in one
 line; the sets are fitted with the fit's own options less its inputs and
-outputs; --groups 2 gives two sets and the error over them.
+outputs; --groups 2 gives two sets and the error over them; --alpha keeps
+only the ensembles of those angles; a graded scan's grading parameters are
+the columns with an _err beyond the four moduli.
 usage: test_jackknife_fits.py SCRIPT DEM_LAYER ORTHOFIT"""
 import importlib.util
 import math
@@ -83,7 +85,14 @@ def main():
         check(bad.returncode != 0 and len(bad.stderr.strip().splitlines()) == 1 and "scan.csv" in bad.stderr,
               "a folder that is not a fit stage: one line naming scan.csv, got " + repr(bad.stderr))
         grouped(script, tools, stage, d, table)
+        picked = subprocess.run(run + ["--alpha", "5"], check=True, capture_output=True, text=True)
+        _, kept = table(os.path.join(out, "jackknife.csv"))
+        check(len(kept) == 1 and "RL_alpha0" not in picked.stdout and "$ " not in picked.stdout,
+              "--alpha 5: the alpha-0 ensemble not even looked at, got " + picked.stdout)
+        bad = subprocess.run(run + ["--alpha", "five"], capture_output=True, text=True)
+        check(bad.returncode != 0 and "--alpha" in bad.stderr, "a malformed --alpha refused")
     options_check(module)
+    graded_check(module)
     print("ok")
 
 
@@ -100,6 +109,15 @@ def grouped(script, tools, stage, d, table):
     check(abs(float(rows[0]["G_over_E1_jackknife_err"]) - jack) <= 1e-5 * jack, "the error over the two groups")
     bad = subprocess.run([sys.executable, script, stage, "--out", out, "--groups", "-1"], capture_output=True, text=True)
     check(bad.returncode != 0 and "--groups" in bad.stderr, "a negative group count refused")
+
+
+def graded_check(module):
+    row = {"alpha_deg": "0", "G_over_E1": "0.3", "G_over_E1_err": "0.01", "tau_deg": "20", "tau_deg_err": "1",
+           "surface_ratio": "0.5", "surface_ratio_err": "0.1", "corr_surface_ratio_tau_deg": "0.9",
+           "surface_ratio_profile_low": "0.45", "homogeneous_chi2_per_dof": "3"}
+    check(module.grading_parameters({"grading": "linear"}, [row]) == [("surface_ratio", "surface_ratio")],
+          "the graded scan's grading parameter")
+    check(module.grading_parameters({}, [row]) == [], "no grading header, no grading parameter")
 
 
 def options_check(module):

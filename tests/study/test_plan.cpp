@@ -241,7 +241,7 @@ TEST(StudyPlan, TheGradedFitIsKeyedByItsGradingAlone) {
     if (s.kind == StageKind::fit && s.model == "graded") {
       ++graded;
       EXPECT_EQ(s.key_args, (std::vector<std::string>{"orthofit", "--scan", "--model", "graded", "--seed", "1",
-                                                      "--grading", "linear"}));
+                                                      "--grading", "linear", "--profile"}));
       continue;
     }
     const std::string label =

@@ -141,10 +141,15 @@ TEST(StudyReport, TheWeakerDropOfRlIsDecidedBeyondTwoErrors) {
   EXPECT_EQ(rl_verdict(0.9).substr(0, 8), "differs:");  // a rise is no drop, whatever GG does
 }
 
-// A graded fit's table (orthofit --scan --model graded) shows its grading's
-// parameters with their errors, the bulk parameter each is most correlated
-// with (largest |corr|, a NaN skipped), and the homogeneous chi2/dof beside
-// its own; the model of record's table keeps its columns.
+// A graded fit's table (orthofit --scan --model graded --profile) shows its
+// grading's parameters with their errors, the bulk parameter each is most
+// correlated with (largest |corr|, a NaN skipped), the profile interval
+// (open where the table says so), how many errors away the homogeneous layer
+// is, and the homogeneous chi2/dof beside its own; the model of record's
+// table keeps its columns.  Homogeneous layer at alpha 0: chi2 rises by
+// 4.11 x 3126 - 3.5 x 3125 = 1909.36, over the threshold 30: sqrt(63.65) =
+// 7.98 -> 8.0; at 10, the same chi2/dof, by 5.25 x (3126 - 3125) = 5.25
+// over 25: sqrt(0.21) = 0.46 -> 0.5.
 TEST(StudyReport, AGradedFitShowsItsGradingAndBothChiSquares) {
   ScratchDir dir;
   StudyParameters p = tiny(dir.file("graded"), 0.5, "");
@@ -159,17 +164,21 @@ TEST(StudyReport, AGradedFitShowsItsGradingAndBothChiSquares) {
                  "alpha_deg,preparation,G_over_E1,G_over_E1_err,E2_over_E1,E2_over_E1_err,nu21,nu21_err,tau_deg,"
                  "tau_deg_err,chi2_per_dof,n_points,model,load_depth_over_h,surface_ratio,surface_ratio_err,"
                  "corr_surface_ratio_G_over_E1,corr_surface_ratio_E2_over_E1,corr_surface_ratio_nu21,"
-                 "corr_surface_ratio_tau_deg,homogeneous_chi2_per_dof\n"
-                 "0,GG,0.41,0.01,0.8,0.02,0.2,0.01,1,1,3.5,3130,fem-graded,0,0.56,0.05,0.1,-0.2,0.05,-0.93,4.11\n"
-                 "10,GG,0.36,0.01,0.7,0.02,0.2,0.01,-30,1,5.25,3130,fem-graded,0,1,0.8,0.3,0.61,-0.2,nan,5.25\n");
+                 "corr_surface_ratio_tau_deg,surface_ratio_profile_low,surface_ratio_profile_high,"
+                 "surface_ratio_profile_open,surface_ratio_profile_threshold,homogeneous_chi2_per_dof\n"
+                 "0,GG,0.41,0.01,0.8,0.02,0.2,0.01,1,1,3.5,3130,fem-graded,0,0.56,0.05,0.1,-0.2,0.05,-0.93,"
+                 "0.53,0.6,,30,4.11\n"
+                 "10,GG,0.36,0.01,0.7,0.02,0.2,0.01,-30,1,5.25,3130,fem-graded,0,1,0.8,0.3,0.61,-0.2,nan,"
+                 "0.41,1,high,25,5.25\n");
   const std::string report = read_file(write_report(p, plan, f, "test"));
   EXPECT_NE(report.find("### GG, model graded (grading linear; the bulk's moduli)\n\n| alpha (deg) | G/E1 | E2/E1 | "
-                        "nu21 | tau (deg) | surface_ratio | its strongest correlation | chi2/dof | chi2/dof homogeneous | "
-                        "points |\n|---|---|---|---|---|---|---|---|---|---|\n"
+                        "nu21 | tau (deg) | surface_ratio | its strongest correlation | its profile interval | "
+                        "homogeneous layer at (errors) | chi2/dof | chi2/dof homogeneous | "
+                        "points |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n"
                         "| 0 | 0.410 ± 0.010 | 0.800 ± 0.020 | 0.200 ± 0.010 | 1.0 ± 1.0 | 0.560 ± 0.050 | -0.93 (tau) | "
-                        "3.50 | 4.11 | 3130 |\n"
+                        "[0.530, 0.600] | 8.0 | 3.50 | 4.11 | 3130 |\n"
                         "| 10 | 0.360 ± 0.010 | 0.700 ± 0.020 | 0.200 ± 0.010 | -30.0 ± 1.0 | 1.00 ± 0.80 | 0.61 (E2/E1) | "
-                        "5.25 | 5.25 | 3130 |"),
+                        "[0.410, 1.000] open above | 0.5 | 5.25 | 5.25 | 3130 |"),
             std::string::npos)
       << report;
   EXPECT_NE(report.find("### GG, model spectral\n\n| alpha (deg) | G/E1 | E2/E1 | nu21 | tau (deg) | chi2/dof | points |\n"

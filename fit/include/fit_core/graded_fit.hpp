@@ -34,11 +34,19 @@ public:
   double from_search(std::size_t i, double y) const;
   // Central-difference step of extra i at `value` (as fd steps of the moduli).
   double difference_step(std::size_t i, double value) const;
+  // A profile's next value of extra i from `value`, `step` away (step > 0,
+  // signed by `direction`), kept in range: a thickness in [0.001, 0.999], a
+  // ratio in [0.001, 1] (1 is reached: the homogeneous layer), a factor
+  // within a factor 2 per step, the exponent freely.
+  double profile_step(std::size_t i, double value, double step, int direction) const;
+  // Whether a profile that reached `value` cannot go further in `direction`.
+  bool at_range_end(std::size_t i, double value, int direction) const;
   // The extras screened, with the homogeneous bulk, for the start of the search.
   std::vector<std::vector<double>> start_grid() const;
 
 private:
-  enum class Range { unit, positive, free };
+  // unit: a thickness in (0, 1); ratio: (0, 1], 1 the homogeneous layer.
+  enum class Range { unit, ratio, positive, free };
   struct Extra {
     std::string name;
     Range range;
@@ -48,11 +56,29 @@ private:
   std::vector<Extra> extras_;
 };
 
+// chi2 along one extra parameter, every other parameter refitted at each
+// value (the profile likelihood): its interval is where chi2 rises by less
+// than `threshold` above the optimum, which a non-linear, strongly correlated
+// parameter may make wider than, and lopsided about, the Gauss-Newton error.
+struct ExtraProfile {
+  std::string parameter;
+  std::size_t index = 0;     // in GradedFitResult::parameters
+  double threshold = 1;      // the rise of one stated error: C_ii / [(J^T J)^-1]_ii (1 for independent, weighted data)
+  std::vector<double> values, chi2;  // ascending values, the optimum among them
+  double chi2_min = 0;       // the lowest of the profile and the optimum
+  double low = 0, high = 0;  // where chi2 - chi2_min = threshold (linear in its signed square root)
+  // No point of that side rose by the threshold: the bound is the furthest
+  // value explored (the range's end, e.g. r = 1, or where the walk stopped).
+  bool low_open = false, high_open = false;
+  std::size_t evaluations = 0;
+};
+
 struct GradedFitResult {
   std::string family;
   std::vector<std::string> parameter_names;  // G_over_E1, E2_over_E1, nu21, tau_deg, then the extras
   std::vector<double> parameters, errors;    // bulk canonical (E2/E1 <= 1)
   std::vector<std::vector<double>> covariance, correlation;
+  std::vector<double> profile_threshold;  // per parameter: ExtraProfile::threshold
   bool identifiable = true;
   std::string grading;  // GradedMaterial::describe() of the optimum
   double chi2 = 0, chi2_per_dof = 0;
@@ -71,6 +97,12 @@ public:
   // `misfit` (a graded model: FE) in the admissible coordinates, then the
   // covariance of all parameters from central differences.
   GradedFitResult fit(ProfileMisfit& misfit, const OrthotropicMaterial& homogeneous) const;
+  // The profile of extra parameter `extra` (0-based among the extras) about
+  // the optimum `optimum`: from it outward on each side, steps of its stated
+  // error growing 1.6-fold, Levenberg-Marquardt of the other parameters from
+  // the previous point, until chi2 has risen by 4 thresholds (two errors),
+  // the range ends, or 12 points.
+  ExtraProfile profile(ProfileMisfit& misfit, const GradedFitResult& optimum, std::size_t extra) const;
   // The graded material of a parameter vector (bulk 4, then the extras).
   GradedMaterial material(const std::vector<double>& parameters) const;
   const GradingFamily& family() const { return family_; }

@@ -20,10 +20,13 @@ struct GradedRun {
   // sigma_nn at every t, then sigma_tn), at both optima.
   std::vector<double> homogeneous_residuals, graded_residuals;
   std::vector<Profile> fitted;  // the graded model profiles, one per input
+  std::vector<ExtraProfile> profiles;  // of each extra parameter, when asked for
 };
 
-// Needs the FE model (std::invalid_argument otherwise).
-GradedRun fit_graded_layer(const ProfileSet& data, const GradingFamily& family, const FitOptions& options);
+// Needs the FE model (std::invalid_argument otherwise).  profile: also the
+// chi2 profile of every extra parameter about the graded optimum.
+GradedRun fit_graded_layer(const ProfileSet& data, const GradingFamily& family, const FitOptions& options,
+                           bool profile = false);
 
 // chi2 per point of sigma_nn and sigma_tn of every input, both fits.
 struct ResidualSummary {
@@ -40,8 +43,11 @@ void write_graded_json(std::ostream& out, const ProfileSet& data, const GradedRu
 // homogeneous scan table's columns (model fem-graded, chi2_per_dof the
 // graded fit's), then each extra parameter with its error, the correlation
 // of each extra with each bulk parameter (corr_<extra>_<bulk>: where the two
-// are nearly degenerate, |corr| near 1, neither is determined alone) and the
-// homogeneous fit's chi2/dof.  All runs of one grading.
+// are nearly degenerate, |corr| near 1, neither is determined alone), with
+// profiles each extra's profile interval and threshold
+// (<extra>_profile_low, _profile_high, _profile_open: "low", "high", "both"
+// or "", _profile_threshold), and the homogeneous fit's chi2/dof.  All runs
+// of one grading, all profiled or none.
 void write_graded_scan_table(std::ostream& out, const std::vector<GradedRun>& runs, const std::string& command);
 // --scan --json: the array of write_graded_json of every run (data[i] is run i's input).
 void write_graded_scan_json(std::ostream& out, const std::vector<ProfileSet>& data, const std::vector<GradedRun>& runs);

@@ -253,7 +253,9 @@ def figure5(sources, figdir):
 
 def figure_graded(sources, figdir):
     """fig3_graded.png: chi2/dof of the homogeneous and the graded fit, and the
-    grading's parameters with their errors, versus alpha (rows of kind 'graded')."""
+    grading's parameters versus alpha (rows of kind 'graded'): the stated
+    error as a bar, and the profile interval (orthofit --profile) as a band
+    where the table has one."""
     rows = [s for s in sources if s["kind"] == "graded"]
     if not rows:
         return
@@ -261,7 +263,8 @@ def figure_graded(sources, figdir):
     standard = {"alpha_deg", "preparation", "G_over_E1", "E2_over_E1", "nu21", "tau_deg", "chi2_per_dof",
                 "n_points", "model", "load_depth_over_h", "homogeneous_chi2_per_dof"}
     extras = sorted({c for _, (_, t) in tables for c in (t[0] if t else {})
-                     if c not in standard and not c.endswith("_err") and not c.startswith("corr_")})
+                     if c not in standard and not c.endswith("_err") and not c.startswith("corr_")
+                     and "_profile_" not in c})
     fig, axes = plt.subplots(1, 1 + len(extras), figsize=(5.5 * (1 + len(extras)), 4), constrained_layout=True,
                              squeeze=False)
     axes = axes[0]
@@ -274,7 +277,10 @@ def figure_graded(sources, figdir):
                      label=f"{prep}, graded ({header.get('grading', '?')})")
         for ax, e in zip(axes[1:], extras):
             ax.errorbar(alpha, [num(r[e]) for r in t], yerr=[num(r.get(e + "_err")) for r in t], marker="s",
-                        capsize=3, color=line.get_color(), label=prep)
+                        capsize=3, color=line.get_color(), label=f"{prep}, stated error")
+            if t and e + "_profile_low" in t[0]:
+                ax.fill_between(alpha, [num(r[e + "_profile_low"]) for r in t], [num(r[e + "_profile_high"]) for r in t],
+                                color=line.get_color(), alpha=0.2, lw=0, label=f"{prep}, profile interval")
     axes[0].set_ylabel("chi2 / dof")
     axes[0].axhline(1, color="0.6", ls=":")
     for ax, e in zip(axes[1:], extras):

@@ -59,9 +59,9 @@ double modes_seconds(int grains) {
 // One fit of an ensemble's theta profiles (the model's cost per angle at 3
 // theta; graded: the homogeneous fit, then 50 to 130 FE solves, 27 to 49 s
 // per angle at 5 theta on the paper_mu0.1 GG stage, three processes sharing
-// 2 cores: about 27 s of one core).
+// 2 cores: about 27 s of one core; its profile of r, 60 to 90 solves more).
 double fit_seconds(const std::string& model, const StudyParameters& p) {
-  const double per = model == "fem" ? 40 : model == "spectral" ? 0.5 : model == "graded" ? 16 : 0.7;
+  const double per = model == "fem" ? 40 : model == "spectral" ? 0.5 : model == "graded" ? 28 : 0.7;
   return per * double(p.theta.size()) / 3.0;
 }
 

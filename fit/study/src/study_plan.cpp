@@ -159,7 +159,8 @@ StudyPlan plan_study(const StudyParameters& p) {
         Stage s{StageKind::fit, prep};
         s.model = model;
         s.key_args = {"orthofit", "--scan", "--model", model, "--seed", std::to_string(p.fit_seed)};
-        if (model == "graded") append(s.key_args, {"--grading", p.fit_grading});
+        // The graded fit's r is profiled: its Gauss-Newton error alone misstates it.
+        if (model == "graded") append(s.key_args, {"--grading", p.fit_grading, "--profile"});
         append(s.key_args, fit_words);
         s.inputs = ensembles_of(prep);
         finish(s, plan, prep + "_" + model, "fits");

@@ -137,9 +137,21 @@ MeanError modes_column(const Table& t, const std::string& column) {
 
 std::string verdict(bool measured, bool agrees) { return !measured ? "not measured" : agrees ? "agrees" : "differs"; }
 
+// The four moduli of every fit table: column and label.
+struct BulkParameter {
+  const char* column;
+  const char* label;
+};
+constexpr BulkParameter bulk_parameters[] = {
+    {"G_over_E1", "G/E1"}, {"E2_over_E1", "E2/E1"}, {"nu21", "nu21"}, {"tau_deg", "tau"}};
+
+bool ends_with(const std::string& s, const std::string& end) {
+  return s.size() > end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
+}
+
 // The extra parameters of a graded fit's table (orthofit --scan --model
-// graded): its columns beyond the homogeneous table's, errors and
-// correlations aside.
+// graded): its columns beyond the homogeneous table's, errors, correlations
+// and profiles aside.
 std::vector<std::string> grading_columns(const Table& t) {
   static const std::set<std::string> standard{"alpha_deg",  "preparation", "G_over_E1", "E2_over_E1", "nu21",
                                               "tau_deg",    "chi2_per_dof", "n_points", "model", "load_depth_over_h",
@@ -147,8 +159,8 @@ std::vector<std::string> grading_columns(const Table& t) {
   std::vector<std::string> out;
   if (t.rows.empty()) return out;
   for (const auto& [column, value] : t.rows.front())
-    if (!standard.count(column) && !(column.size() > 4 && column.compare(column.size() - 4, 4, "_err") == 0) &&
-        column.rfind("corr_", 0) != 0)
+    if (!standard.count(column) && !ends_with(column, "_err") && column.rfind("corr_", 0) != 0 &&
+        column.find("_profile_") == std::string::npos)
       out.push_back(column);
   return out;
 }
@@ -156,11 +168,9 @@ std::vector<std::string> grading_columns(const Table& t) {
 // "0.97 (tau)": the bulk parameter most correlated with a grading parameter
 // in row i, and the correlation (columns corr_<extra>_<bulk>).
 std::string strongest_bulk_correlation(const Table& t, std::size_t i, const std::string& extra) {
-  static const std::pair<const char*, const char*> bulk[] = {
-      {"G_over_E1", "G/E1"}, {"E2_over_E1", "E2/E1"}, {"nu21", "nu21"}, {"tau_deg", "tau"}};
   double strongest = nan_value;
   const char* name = "";
-  for (const auto& [column, label] : bulk) {
+  for (const auto& [column, label] : bulk_parameters) {
     const double c = t.number(i, "corr_" + extra + "_" + column);
     if (std::isfinite(c) && (!std::isfinite(strongest) || std::abs(c) > std::abs(strongest))) {
       strongest = c;
@@ -168,6 +178,27 @@ std::string strongest_bulk_correlation(const Table& t, std::size_t i, const std:
     }
   }
   return std::isfinite(strongest) ? fixed(strongest, 2) + " (" + name + ")" : "n/a";
+}
+
+// "[0.470, 0.481]" (orthofit --profile), "open above" where chi2 did not rise
+// by one error's worth before the range's end or the profile's last point.
+std::string profile_interval(const Table& t, std::size_t i, const std::string& extra) {
+  const double low = t.number(i, extra + "_profile_low"), high = t.number(i, extra + "_profile_high");
+  if (!std::isfinite(low) || !std::isfinite(high)) return "n/a";
+  const auto cell = t.rows[i].find(extra + "_profile_open");
+  const std::string open = cell == t.rows[i].end() ? "" : cell->second;
+  return "[" + fixed(low, 3) + ", " + fixed(high, 3) + "]" +
+         (open == "both" ? " open" : open == "low" ? " open below" : open == "high" ? " open above" : "");
+}
+
+// How far the homogeneous layer lies from a one-parameter grading's optimum,
+// in errors: sqrt(chi2 rise / the profile's threshold), the rise from the
+// two chi2/dof of row i (the profile of r ends at the homogeneous fit).
+std::string homogeneous_distance(const Table& t, std::size_t i, const std::string& extra) {
+  const double n = t.number(i, "n_points"), threshold = t.number(i, extra + "_profile_threshold");
+  const double rise = t.number(i, "homogeneous_chi2_per_dof") * (n - 4) - t.number(i, "chi2_per_dof") * (n - 5);
+  if (!std::isfinite(rise) || !(threshold > 0)) return "n/a";
+  return fixed(std::sqrt(std::max(0.0, rise) / threshold), 1);
 }
 
 // A statement that one measured number exceeds another ("a weaker drop than
@@ -318,8 +349,9 @@ std::vector<Comparison> compare_with_paper(const StudyParameters& p, const Study
     out.push_back(c);
   }
 
-  for (const char* column : {"G_over_E1", "E2_over_E1"}) {
-    const std::string name = column == std::string("G_over_E1") ? "G/E1" : "E2/E1";
+  for (const BulkParameter& drops : {bulk_parameters[0], bulk_parameters[1]}) {
+    const char* column = drops.column;
+    const std::string name = drops.label;
     for (const char* prep : {"GG", "RL"}) {
       const auto it = r.fits.find({prep, model});
       Comparison c{name + " drops from small alpha to near alpha_c and stays finite (" + prep + ")",
@@ -460,9 +492,11 @@ void write_jackknife_section(std::ostream& o, const Results& r, const std::strin
     for (std::size_t i = 0; i < t.rows.size(); ++i) {
       o << "| " << key.first << " | " << key.second << " | " << format_double(t.number(i, "alpha_deg")) << " | "
         << format_double(t.number(i, "sets"));
-      for (const std::string column : {"G_over_E1", "E2_over_E1", "nu21", "tau_deg"})
+      for (const auto& [name, label] : bulk_parameters) {
+        const std::string column = name;
         o << " | " << with_error(t.number(i, column), t.number(i, column + "_jackknife_err")) << " ("
           << fixed(t.number(i, column + "_ratio"), 1) << ")";
+      }
       o << " |\n";
     }
   o << "\nTables: ";
@@ -606,9 +640,12 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
       o << "### " << key.first << ", model " << key.second;
       if (graded) o << " (grading " << t.header.at("grading") << "; the bulk's moduli)";
       o << "\n\n| alpha (deg) | G/E1 | E2/E1 | nu21 | tau (deg) |";
-      for (const auto& e : extras) o << " " << e << " |" << (graded ? " its strongest correlation |" : "");
+      // Only a graded table has extras; a one-parameter grading also its distance to the homogeneous layer.
+      const bool one_extra = extras.size() == 1;
+      for (const auto& e : extras) o << " " << e << " | its strongest correlation | its profile interval |";
+      if (one_extra) o << " homogeneous layer at (errors) |";
       o << " chi2/dof |" << (graded ? " chi2/dof homogeneous |" : "") << " points |\n|---|---|---|---|---|";
-      for (std::size_t k = 0; k < extras.size() * (graded ? 2 : 1) + (graded ? 3 : 2); ++k) o << "---|";
+      for (std::size_t k = 0; k < extras.size() * 3 + one_extra + (graded ? 3 : 2); ++k) o << "---|";
       o << "\n";
       for (std::size_t i : by_alpha(t)) {
         o << "| " << format_double(t.number(i, "alpha_deg")) << " | "
@@ -616,10 +653,10 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
           << with_error(t.number(i, "E2_over_E1"), t.number(i, "E2_over_E1_err")) << " | "
           << with_error(t.number(i, "nu21"), t.number(i, "nu21_err")) << " | "
           << with_error(t.number(i, "tau_deg"), t.number(i, "tau_deg_err")) << " | ";
-        for (const auto& e : extras) {
-          o << with_error(t.number(i, e), t.number(i, e + "_err")) << " | ";
-          if (graded) o << strongest_bulk_correlation(t, i, e) << " | ";
-        }
+        for (const auto& e : extras)
+          o << with_error(t.number(i, e), t.number(i, e + "_err")) << " | " << strongest_bulk_correlation(t, i, e)
+            << " | " << profile_interval(t, i, e) << " | ";
+        if (one_extra) o << homogeneous_distance(t, i, extras.front()) << " | ";
         o << fixed(t.number(i, "chi2_per_dof"), 2) << " | ";
         if (graded) o << fixed(t.number(i, "homogeneous_chi2_per_dof"), 2) << " | ";
         o << format_double(t.number(i, "n_points")) << " |\n";
@@ -629,7 +666,14 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
              "depth, r the surface's over the base's; r = 1 is the homogeneous layer, the family's limit); nu21 "
              "and tau are the same at every height. 'its strongest correlation' is the bulk parameter most "
              "correlated with the grading's in the fit's covariance: near +-1 the data fix only a combination of "
-             "the two, and neither alone. 'chi2/dof homogeneous' is the homogeneous FE fit's on the same mesh.\n";
+             "the two, and neither alone. 'its profile interval' is where chi2, the other parameters refitted at each "
+             "value, rises by less than one stated error's worth above its minimum (orthofit --profile): it is exact "
+             "where the Gauss-Newton error is only local, and 'open' where chi2 did not rise that far before the "
+             "range's end (r = 1) or the profile's last point. 'homogeneous layer at' is the square root of the "
+             "rise of chi2 from the graded fit to the homogeneous one in those units: how many errors the data put "
+             "between the grading and none. Both count only the noise of the profiles; the jackknife below finds "
+             "the homogeneous fits' errors larger than stated, and would widen these too. 'chi2/dof homogeneous' "
+             "is the homogeneous FE fit's on the same mesh.\n";
       o << "\n";
     }
     if (!r.fits.empty()) write_jackknife_section(o, r, root);
