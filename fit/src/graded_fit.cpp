@@ -121,36 +121,61 @@ GradedMaterial GradedFit::material(const std::vector<double>& p) const {
   return family_.material(material_of({{p[0], p[1], p[2], p[3]}}), std::vector<double>(p.begin() + 4, p.end()));
 }
 
+namespace {
+double safe_chi2(ProfileMisfit& misfit, const GradedMaterial& m) {
+  try {
+    const double c = misfit.chi2(m);
+    return std::isfinite(c) ? c : failed_chi2;
+  } catch (const std::exception&) {
+    return failed_chi2;
+  }
+}
+}  // namespace
+
 GradedFitResult GradedFit::fit(ProfileMisfit& misfit, const OrthotropicMaterial& homogeneous) const {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t evaluations_before = misfit.evaluations();
   const double model_seconds_before = misfit.model_seconds();
-  const std::size_t n_extra = family_.n_extra(), n_parameters = 4 + n_extra;
   const OrthotropicMaterial bulk = homogeneous.canonical();
-  auto progress = [&](const std::string& line) {
-    if (options_.progress) options_.progress("graded (" + family_.name() + "): " + line);
-  };
-  auto safe_chi2 = [&](const GradedMaterial& m) {
-    try {
-      const double c = misfit.chi2(m);
-      return std::isfinite(c) ? c : failed_chi2;
-    } catch (const std::exception&) {
-      return failed_chi2;
-    }
-  };
-
   GradedFitResult r;
   r.start_chi2 = std::numeric_limits<double>::infinity();
   for (const auto& extras : family_.start_grid()) {
-    const double c = safe_chi2(family_.material(bulk, extras));
+    const double c = safe_chi2(misfit, family_.material(bulk, extras));
     if (c < r.start_chi2) {
       r.start_chi2 = c;
       r.start_extras = extras;
     }
   }
   if (!(r.start_chi2 < failed_chi2)) throw std::runtime_error("graded fit: the model failed at every start point");
-  progress("start chi2 = " + format_double(r.start_chi2) + " (homogeneous bulk, best of " +
-           std::to_string(family_.start_grid().size()) + " gradings)");
+  if (options_.progress)
+    options_.progress("graded (" + family_.name() + "): start chi2 = " + format_double(r.start_chi2) +
+                      " (homogeneous bulk, best of " + std::to_string(family_.start_grid().size()) + " gradings)");
+  const std::size_t grid_evaluations = misfit.evaluations() - evaluations_before;
+  const double grid_model_seconds = misfit.model_seconds() - model_seconds_before, grid_seconds = seconds_since(start);
+  r = optimize(misfit, bulk, r);
+  r.evaluations += grid_evaluations;
+  r.model_seconds += grid_model_seconds;
+  r.seconds += grid_seconds;
+  return r;
+}
+
+GradedFitResult GradedFit::fit_from(ProfileMisfit& misfit, const std::vector<double>& p) const {
+  if (p.size() != 4 + family_.n_extra()) throw std::invalid_argument("graded fit: wrong number of parameters");
+  GradedFitResult r;
+  r.start_extras.assign(p.begin() + 4, p.end());
+  r.start_chi2 = safe_chi2(misfit, material(p));
+  if (!(r.start_chi2 < failed_chi2)) throw std::runtime_error("graded fit: the model failed at the start point");
+  return optimize(misfit, material_of({{p[0], p[1], p[2], p[3]}}).canonical(), r);
+}
+
+GradedFitResult GradedFit::optimize(ProfileMisfit& misfit, const OrthotropicMaterial& bulk, GradedFitResult r) const {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t evaluations_before = misfit.evaluations();
+  const double model_seconds_before = misfit.model_seconds();
+  const std::size_t n_extra = family_.n_extra(), n_parameters = 4 + n_extra;
+  auto progress = [&](const std::string& line) {
+    if (options_.progress) options_.progress("graded (" + family_.name() + "): " + line);
+  };
 
   // Search coordinates: the admissible ones of the bulk, then the extras'.
   auto material_at_search = [&](const Eigen::VectorXd& y) {
@@ -161,7 +186,9 @@ GradedFitResult GradedFit::fit(ProfileMisfit& misfit, const OrthotropicMaterial&
   Eigen::VectorXd y = Eigen::VectorXd::Zero(long(n_parameters));
   const SearchPoint x = search_point_of(bulk);
   for (int a = 0; a < 4; ++a) y[a] = x[std::size_t(a)];
-  for (std::size_t i = 0; i < n_extra; ++i) y[long(4 + i)] = family_.to_search(i, r.start_extras[i]);
+  // A ratio of 1 (the homogeneous layer) is an infinite logit: the search
+  // starts where 1 is reached in floating point.
+  for (std::size_t i = 0; i < n_extra; ++i) y[long(4 + i)] = std::clamp(family_.to_search(i, r.start_extras[i]), -37.0, 37.0);
   auto residuals = [&](const Eigen::VectorXd& z) -> Eigen::VectorXd {
     try {
       const auto v = misfit.residuals(material_at_search(z));
@@ -277,8 +304,20 @@ ExtraProfile GradedFit::profile(ProfileMisfit& misfit, const GradedFitResult& op
   for (std::size_t k = 0, free = 4; k < n_extra; ++k)
     if (k != extra) z0[long(free++)] = family_.to_search(k, optimum.parameters[4 + k]);
 
+  // Every parameter at a profile point: the bulk canonical, as the fit reports it.
+  auto parameters_at_free = [&](const Eigen::VectorXd& z, double value) {
+    const Parameters bulk = parameters_of(material_at({{z[0], z[1], z[2], z[3]}}).canonical());
+    std::vector<double> p(bulk.begin(), bulk.end());
+    for (std::size_t k = 0, free = 4; k < n_extra; ++k) p.push_back(k == extra ? value : family_.from_search(k, z[long(free++)]));
+    return p;
+  };
+  struct Point {
+    double value, chi2;
+    std::vector<double> parameters;
+    bool operator<(const Point& o) const { return value < o.value; }
+  };
   const double v_hat = optimum.parameters[index], chi2_hat = optimum.chi2;
-  std::vector<std::pair<double, double>> points{{v_hat, chi2_hat}};
+  std::vector<Point> points{{v_hat, chi2_hat, optimum.parameters}};
   const double error = optimum.errors[index];
   const double first_step = std::isfinite(error) && error > 0 ? error : 0.05 * std::max(0.1, std::abs(v_hat));
   const int budget = 20 * int(n_free);
@@ -306,17 +345,18 @@ ExtraProfile GradedFit::profile(ProfileMisfit& misfit, const GradedFitResult& op
       if (!(std::isfinite(c) && c < failed_chi2)) break;  // the model cannot go further this way
       z = fitted;
       v = next;
-      points.emplace_back(v, c);
+      points.push_back({v, c, parameters_at_free(z, v)});
       if (c - chi2_hat >= 4 * out.threshold) break;
     }
   }
-  std::sort(points.begin(), points.end());
-  for (const auto& [v, c] : points) {
-    out.values.push_back(v);
-    out.chi2.push_back(c);
+  std::stable_sort(points.begin(), points.end());
+  for (const Point& point : points) {
+    out.values.push_back(point.value);
+    out.chi2.push_back(point.chi2);
   }
   const std::size_t m = std::size_t(std::min_element(out.chi2.begin(), out.chi2.end()) - out.chi2.begin());
   out.chi2_min = out.chi2[m];
+  out.at_min = points[m].parameters;
   const auto low = crossing(out.values, out.chi2, m, out.chi2_min, out.threshold, -1);
   const auto high = crossing(out.values, out.chi2, m, out.chi2_min, out.threshold, 1);
   out.low_open = !low;

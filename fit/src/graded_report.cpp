@@ -17,6 +17,12 @@ using json = nlohmann::ordered_json;
 
 json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
+// Restarts of the graded fit from a profile below its optimum: at most this
+// many, when the profile is lower by more than this fraction of chi2 (the
+// Levenberg-Marquardt tolerance is 1e-6).
+constexpr int max_profile_restarts = 3;
+constexpr double profile_restart_tolerance = 1e-5;
+
 std::string header_comment(const std::string& key, const std::string& value) { return "# " + key + ": " + value + "\n"; }
 
 // Which bounds of a profile interval are open: "low", "high", "both" or "".
@@ -35,11 +41,22 @@ GradedRun fit_graded_layer(const ProfileSet& data, const GradingFamily& family, 
   run.homogeneous_residuals = fem.residuals(run.homogeneous.result.material);
   const GradedFit graded(family, options);
   run.graded = graded.fit(fem, run.homogeneous.result.material);
+  // A profile that finds chi2 below the optimum has found the search stopped
+  // short on a valley: the fit is made again from that point, then profiled
+  // again (each round lowers chi2; measured on the shipped studies, one round
+  // at most).
+  for (int round = 0; profile; ++round) {
+    run.profiles.clear();
+    for (std::size_t i = 0; i < family.n_extra(); ++i) run.profiles.push_back(graded.profile(fem, run.graded, i));
+    const auto lowest = std::min_element(run.profiles.begin(), run.profiles.end(),
+                                         [](const ExtraProfile& a, const ExtraProfile& b) { return a.chi2_min < b.chi2_min; });
+    if (round == max_profile_restarts || !(lowest->chi2_min < run.graded.chi2 * (1 - profile_restart_tolerance))) break;
+    run.graded = graded.fit_from(fem, lowest->at_min);
+    run.graded.restarts = round + 1;
+  }
   const GradedMaterial optimum = graded.material(run.graded.parameters);
   run.graded_residuals = fem.residuals(optimum);
   run.fitted = fem.model_profiles(optimum);
-  if (profile)
-    for (std::size_t i = 0; i < family.n_extra(); ++i) run.profiles.push_back(graded.profile(fem, run.graded, i));
   for (Profile& p : run.fitted) {
     p.header.set("source", "fem");
     p.header.set("grading", optimum.describe());
@@ -85,6 +102,7 @@ void print_graded_table(std::ostream& out, const ProfileSet& data, const GradedR
   std::snprintf(line, sizeof line, "  %zu FE evaluations, %.1f s (%.1f s in the model)\n", g.evaluations, g.seconds,
                 g.model_seconds);
   out << line;
+  if (g.restarts > 0) out << "  searched again from a profile's lower point " << g.restarts << " time(s)\n";
   for (const ExtraProfile& p : run.profiles) {
     std::snprintf(line, sizeof line, "  profile of %s: [%.5f%s, %.5f%s], where chi2 rises by %.3f (one stated error); %zu FE evaluations\n",
                   p.parameter.c_str(), p.low, p.low_open ? " or below" : "", p.high, p.high_open ? " or above" : "",
@@ -134,6 +152,7 @@ void write_graded_json(std::ostream& out, const ProfileSet& data, const GradedRu
   j["correlations"] = corr;
   j["covariance"] = cov;
   j["identifiable"] = g.identifiable;
+  j["restarts_from_profile"] = g.restarts;
   json profiles = json::array();
   for (const ExtraProfile& p : run.profiles) {
     json points = json::array();

@@ -313,6 +313,10 @@ TEST_F(Cli, OrthofitScansGradedFitsOneRowPerAlpha) {
     const std::string open = row.at("surface_ratio_profile_open");
     EXPECT_EQ(profile["low_open"].get<bool>(), open == "low" || open == "both") << open;
     EXPECT_EQ(profile["high_open"].get<bool>(), open == "high" || open == "both") << open;
+    // No profile point lies below the optimum the table reports (the fit is
+    // made again from such a point).
+    const double chi2 = j[i]["chi2"].get<double>();
+    for (const auto& point : profile["points"]) EXPECT_GE(point["chi2"].get<double>(), chi2 * (1 - 1e-5)) << point;
   }
 
   const fs::path single = dir_ / "single.json";

@@ -127,6 +127,7 @@ struct LinearGradingCase {
   FitResult homogeneous;
   GradedFitResult graded;
   ExtraProfile profile;
+  GradedFitResult refit;  // fit_from the profile's lowest point
 };
 
 // Synthetic profiles of a linearly graded layer (surface over base r_true),
@@ -153,6 +154,7 @@ LinearGradingCase fit_and_profile_linear(double r_true, double realization_noise
   const GradedFit fit(linear);
   c.graded = fit.fit(fem, c.homogeneous.material);
   c.profile = fit.profile(fem, c.graded, 0);
+  c.refit = fit.fit_from(fem, c.profile.at_min);
   std::printf("[ figures  ] r = %.4f +- %.4f, profile [%.4f, %.4f] at a rise of %.3f, %zu points, %zu evaluations\n",
               c.graded.parameters[4], c.graded.errors[4], c.profile.low, c.profile.high, c.profile.threshold,
               c.profile.values.size(), c.profile.evaluations);
@@ -181,6 +183,11 @@ TEST(GradedFit, ProfileOfSmallNoiseIsTheGaussNewtonInterval) {
   EXPECT_GE(c.profile.chi2_min, c.graded.chi2 * (1 - 1e-9));
   EXPECT_GT(c.profile.threshold, 1.0);
   EXPECT_TRUE(std::is_sorted(c.profile.values.begin(), c.profile.values.end()));
+  // Searched again from the profile's lowest point (the optimum itself
+  // here), the fit stays where it was: chi2 no higher, r within 0.1 error.
+  ASSERT_EQ(c.profile.at_min.size(), 5u);
+  EXPECT_LE(c.refit.chi2, c.graded.chi2 * (1 + 1e-9));
+  EXPECT_LT(std::abs(c.refit.parameters[4] - r), 0.1 * error);
 }
 
 // On a homogeneous layer the profile walks to r = 1, where the linear family

@@ -66,6 +66,7 @@ struct ExtraProfile {
   double threshold = 1;      // the rise of one stated error: C_ii / [(J^T J)^-1]_ii (1 for independent, weighted data)
   std::vector<double> values, chi2;  // ascending values, the optimum among them
   double chi2_min = 0;       // the lowest of the profile and the optimum
+  std::vector<double> at_min;  // every parameter (as GradedFitResult::parameters) where chi2 is chi2_min
   double low = 0, high = 0;  // where chi2 - chi2_min = threshold (linear in its signed square root)
   // No point of that side rose by the threshold: the bound is the furthest
   // value explored (the range's end, e.g. r = 1, or where the walk stopped).
@@ -86,6 +87,7 @@ struct GradedFitResult {
   double seconds = 0, model_seconds = 0;
   std::vector<double> start_extras;  // best of the start grid
   double start_chi2 = 0;
+  int restarts = 0;  // searches made again from a profile's lower point (fit_graded_layer)
 };
 
 class GradedFit {
@@ -97,6 +99,9 @@ public:
   // `misfit` (a graded model: FE) in the admissible coordinates, then the
   // covariance of all parameters from central differences.
   GradedFitResult fit(ProfileMisfit& misfit, const OrthotropicMaterial& homogeneous) const;
+  // The same search and covariance from the parameter vector `start` (bulk
+  // 4, then the extras): e.g. a profile's point below the optimum.
+  GradedFitResult fit_from(ProfileMisfit& misfit, const std::vector<double>& start) const;
   // The profile of extra parameter `extra` (0-based among the extras) about
   // the optimum `optimum`: from it outward on each side, steps of its stated
   // error growing 1.6-fold, Levenberg-Marquardt of the other parameters from
@@ -108,6 +113,9 @@ public:
   const GradingFamily& family() const { return family_; }
 
 private:
+  // Levenberg-Marquardt from `bulk` and r.start_extras, then the covariance;
+  // fills r but its start.
+  GradedFitResult optimize(ProfileMisfit& misfit, const OrthotropicMaterial& bulk, GradedFitResult r) const;
   GradingFamily family_;
   FitOptions options_;
 };
