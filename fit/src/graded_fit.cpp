@@ -12,13 +12,6 @@
 
 namespace granular {
 
-namespace {
-constexpr double failed_chi2 = 1e30;
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-}  // namespace
 
 // ---------------------------------------------------------------- GradingFamily
 
@@ -121,16 +114,6 @@ GradedMaterial GradedFit::material(const std::vector<double>& p) const {
   return family_.material(material_of({{p[0], p[1], p[2], p[3]}}), std::vector<double>(p.begin() + 4, p.end()));
 }
 
-namespace {
-double safe_chi2(ProfileMisfit& misfit, const GradedMaterial& m) {
-  try {
-    const double c = misfit.chi2(m);
-    return std::isfinite(c) ? c : failed_chi2;
-  } catch (const std::exception&) {
-    return failed_chi2;
-  }
-}
-}  // namespace
 
 GradedFitResult GradedFit::fit(ProfileMisfit& misfit, const OrthotropicMaterial& homogeneous) const {
   const auto start = std::chrono::steady_clock::now();

@@ -9,10 +9,33 @@
 
 #include <Eigen/Dense>
 
+#include <chrono>
+#include <cmath>
 #include <cstddef>
+#include <exception>
 #include <functional>
 
 namespace granular {
+
+// Returned for a material the forward model cannot solve: large but finite,
+// so that BOBYQA's quadratic models stay finite.
+constexpr double failed_chi2 = 1e30;
+
+// chi2 of a homogeneous or graded material, failed_chi2 where the model
+// cannot solve it (a rejected point of a search).
+template <class Material>
+double safe_chi2(ProfileMisfit& misfit, const Material& material) {
+  try {
+    const double c = misfit.chi2(material);
+    return std::isfinite(c) ? c : failed_chi2;
+  } catch (const std::exception&) {
+    return failed_chi2;
+  }
+}
+
+inline double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 // Residuals at a search point; NaN entries mark a point the model cannot solve.
 using ResidualFunction = std::function<Eigen::VectorXd(const Eigen::VectorXd&)>;

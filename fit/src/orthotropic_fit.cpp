@@ -19,22 +19,6 @@ namespace granular {
 namespace {
 
 constexpr double pi = 3.14159265358979323846;
-// Returned for a material the forward model cannot solve: large but finite,
-// so that BOBYQA's quadratic models stay finite.
-constexpr double failed_chi2 = 1e30;
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-double safe_chi2(ProfileMisfit& misfit, const OrthotropicMaterial& m) {
-  try {
-    const double c = misfit.chi2(m);
-    return std::isfinite(c) ? c : failed_chi2;
-  } catch (const std::exception&) {
-    return failed_chi2;
-  }
-}
 
 // BOBYQA in the unconstrained admissible coordinates.  The box only keeps
 // exp/tanh finite; it lies far outside any granular material (G/E1 and E2/E1
