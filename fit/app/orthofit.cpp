@@ -353,8 +353,9 @@ int main(int argc, char** argv) {
                "forward model: spectral, fem (FE alone), spectral+fem (search with spectral, polish and report "
                "with FE), or graded (spectral+fem, then moduli graded in depth, FE, from that optimum)",
                s.model);
-    cli.option("grading", "--model graded: surface (delta, stiffness), surface-shear (delta, stiffness, shear) or "
-               "power (exponent, d0) or linear (surface_ratio)", s.grading);
+    cli.option("grading", "--model graded: surface (delta, stiffness), surface-shear (delta, stiffness, shear), "
+               "power (exponent, d0), linear (surface_ratio), rotation (surface_rotation_deg: the axis turning "
+               "linearly with height) or linear-rotation (surface_ratio, surface_rotation_deg)", s.grading);
     cli.flag("profile",
              "--model graded: also profile chi2 along each grading parameter (the others refitted at each value) for "
              "its interval, where chi2 rises by one stated error's worth; about as many FE solves again",
@@ -388,7 +389,7 @@ int main(int argc, char** argv) {
     if (s.model == "graded") {
       const auto names = GradingFamily::names();
       if (std::find(names.begin(), names.end(), s.grading) == names.end())
-        throw UsageError("--grading must be surface, surface-shear, power or linear, got '" + s.grading + "'");
+        throw UsageError("--grading must be " + GradingFamily::names_text() + ", got '" + s.grading + "'");
       if (s.scan && !s.residuals.empty()) throw UsageError("--residuals is for one alpha (no --scan)");
     }
     if ((s.model == "fem" || s.model == "spectral+fem" || s.model == "graded") && !fe_model_available())

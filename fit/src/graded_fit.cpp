@@ -20,24 +20,44 @@ GradingFamily GradingFamily::named(const std::string& name) {
   f.name_ = name;
   // Starts: the DEM surface rows with few contacts are ~2 d = 0.1 h thick.
   const Extra delta{"delta", Range::unit, {0.05, 0.1, 0.2}}, stiffness{"stiffness", Range::positive, {0.3, 0.7}};
+  const Extra ratio{"surface_ratio", Range::ratio, {0.3, 0.6, 0.9}};
+  const Extra rotation{"surface_rotation_deg", Range::angle, {-20, 0, 20}};
   if (name == "surface") f.extras_ = {delta, stiffness};
   else if (name == "surface-shear") f.extras_ = {delta, stiffness, {"shear", Range::positive, {0.5, 1.5}}};
   else if (name == "power") f.extras_ = {{"exponent", Range::free, {0.25, 1.0}}, {"d0", Range::positive, {0.05, 0.3}}};
-  else if (name == "linear") f.extras_ = {{"surface_ratio", Range::ratio, {0.3, 0.6, 0.9}}};
-  else throw std::invalid_argument("unknown grading '" + name + "' (surface, surface-shear, power or linear)");
+  else if (name == "linear") f.extras_ = {ratio};
+  else if (name == "rotation") f.extras_ = {rotation};
+  else if (name == "linear-rotation") f.extras_ = {ratio, rotation};
+  else throw std::invalid_argument("unknown grading '" + name + "' (" + names_text() + ")");
   return f;
 }
 
-std::vector<std::string> GradingFamily::names() { return {"surface", "surface-shear", "power", "linear"}; }
+std::vector<std::string> GradingFamily::names() {
+  return {"surface", "surface-shear", "power", "linear", "rotation", "linear-rotation"};
+}
+
+std::string GradingFamily::names_text() {
+  const auto all = names();
+  std::string text;
+  for (std::size_t i = 0; i < all.size(); ++i) text += (i == 0 ? "" : i + 1 == all.size() ? " or " : ", ") + all[i];
+  return text;
+}
+
+namespace {
+// Moduli r + (1 - r) d: the power law of exponent 1 with d0 = r / (1 - r); a
+// search that drives r to 1 in floating point (logit beyond ~37) has reached
+// the homogeneous layer, the family's limit.
+GradedMaterial linear_grading(const OrthotropicMaterial& bulk, double r) {
+  return r < 1 ? GradedMaterial::power_law(bulk, 1.0, r / (1.0 - r)) : GradedMaterial::homogeneous(bulk);
+}
+}  // namespace
 
 GradedMaterial GradingFamily::material(const OrthotropicMaterial& bulk, const std::vector<double>& x) const {
   if (x.size() != extras_.size()) throw std::invalid_argument("grading '" + name_ + "' takes " + std::to_string(extras_.size()) + " extra parameters");
   if (name_ == "power") return GradedMaterial::power_law(bulk, x[0], x[1]);
-  // Moduli r + (1 - r) d: the power law of exponent 1 with d0 = r / (1 - r);
-  // a search that drives r to 1 in floating point (logit beyond ~37) has
-  // reached the homogeneous layer, the family's limit.
-  if (name_ == "linear")
-    return x[0] < 1 ? GradedMaterial::power_law(bulk, 1.0, x[0] / (1.0 - x[0])) : GradedMaterial::homogeneous(bulk);
+  if (name_ == "linear") return linear_grading(bulk, x[0]);
+  if (name_ == "rotation") return GradedMaterial::rotated(GradedMaterial::homogeneous(bulk), x[0]);
+  if (name_ == "linear-rotation") return GradedMaterial::rotated(linear_grading(bulk, x[0]), x[1]);
   return GradedMaterial::surface_layer(bulk, x[0], x[1], name_ == "surface-shear" ? x[2] : 1.0);
 }
 
@@ -46,6 +66,7 @@ double GradingFamily::to_search(std::size_t i, double v) const {
     case Range::unit:
     case Range::ratio: return std::log(v / (1 - v));
     case Range::positive: return std::log(v);
+    case Range::angle:
     case Range::free: break;
   }
   return v;
@@ -56,13 +77,21 @@ double GradingFamily::from_search(std::size_t i, double y) const {
     case Range::unit:
     case Range::ratio: return 1 / (1 + std::exp(-y));
     case Range::positive: return std::exp(y);
+    case Range::angle:
     case Range::free: break;
   }
   return y;
 }
 
 double GradingFamily::difference_step(std::size_t i, double v) const {
-  return extras_.at(i).range == Range::free ? 1e-3 * std::max(0.1, std::abs(v)) : 1e-3 * v;
+  switch (extras_.at(i).range) {
+    case Range::angle: return 0.02;  // degrees, as tau's (moduli_difference_steps)
+    case Range::free: return 1e-3 * std::max(0.1, std::abs(v));
+    case Range::unit:
+    case Range::ratio:
+    case Range::positive: break;
+  }
+  return 1e-3 * v;
 }
 
 namespace {
@@ -76,6 +105,7 @@ double GradingFamily::profile_step(std::size_t i, double v, double step, int dir
     case Range::unit: return std::clamp(to, fraction_margin, 1 - fraction_margin);
     case Range::ratio: return std::clamp(to, fraction_margin, 1.0);
     case Range::positive: return std::clamp(to, v / 2, 2 * v);
+    case Range::angle:
     case Range::free: break;
   }
   return to;
@@ -86,6 +116,7 @@ bool GradingFamily::at_range_end(std::size_t i, double v, int direction) const {
     case Range::unit: return direction < 0 ? v <= fraction_margin : v >= 1 - fraction_margin;
     case Range::ratio: return direction < 0 ? v <= fraction_margin : v >= 1;
     case Range::positive:
+    case Range::angle:
     case Range::free: break;
   }
   return false;

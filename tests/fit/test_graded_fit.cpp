@@ -205,4 +205,76 @@ TEST(GradedFit, ProfileEndsAtTheHomogeneousFitWhereTheRatioIsOne) {
   // The truth lies within three stated errors' worth of rise.
   EXPECT_LT(chi2_at_one - c.profile.chi2_min, 9 * c.profile.threshold);
 }
+namespace {
+
+struct FamilyFit {
+  FitResult homogeneous;
+  GradedFitResult graded;
+};
+
+// Synthetic profiles of `truth` (the noise of 150 realizations of standard
+// deviation `realization_noise`, seed `seed`), fitted homogeneous, then graded
+// by `family` from that optimum.
+FamilyFit fit_family(const GradedMaterial& truth, const std::string& family, double realization_noise, unsigned long seed) {
+  SyntheticProfileOptions o;
+  o.seed = seed;
+  o.realization_noise = realization_noise;
+  o.theta_deg = {-60, 0, 60};
+  LayerGeometry g;
+  g.width_over_h = o.width_over_h;
+  FiniteElementLayer generator(g, coarse());
+  const ProfileSet data(make_synthetic_profiles(generator, truth, o, "test"), {"theta-60", "theta+0", "theta+60"});
+  const LayerModelFactory fem_factory = [](const LayerGeometry& geometry) -> std::unique_ptr<LayerModel> {
+    return std::make_unique<FiniteElementLayer>(geometry, coarse());
+  };
+  ProfileMisfit fem(data, fem_factory), spectral(data, layer_model_factory("spectral"));
+  FamilyFit f;
+  f.homogeneous = OrthotropicFit().fit(fem, spectral);
+  f.graded = GradedFit(GradingFamily::named(family)).fit(fem, f.homogeneous.material);
+  std::printf("[ figures  ] %s: homogeneous chi2 %.1f, graded %.1f;", family.c_str(), f.homogeneous.chi2, f.graded.chi2);
+  for (std::size_t a = 0; a < f.graded.parameters.size(); ++a)
+    std::printf(" %s %.4f +- %.4f", f.graded.parameter_names[a].c_str(), f.graded.parameters[a], f.graded.errors[a]);
+  std::printf("\n");
+  return f;
+}
+
+}  // namespace
+
+// A layer whose axis turns from tau = 20 deg at the base to 50 deg at the
+// surface, with the bulk's moduli at every height (noise a third of the usual,
+// as from ~1350 realizations): the 'rotation' family recovers the five
+// parameters within 3.5 stated sigma (measured: tau 12.6 +- 4.7, rotation
+// 42.8 +- 7.6: the mean axis is well fixed, its gradient less), and
+// 'linear-rotation' (r and the rotation together) finds no softening: r = 1
+// (+- 0.20).  A soft surface (linear, r = 0.5) seen by 'linear-rotation' is
+// the converse: r 0.504 +- 0.070, rotation 1.6 +- 6.2, within 3.5 sigma of 0.
+// These are the premises of reading the DEM's linear r, correlated 0.9 and
+// more with tau, with the decoupled family.  ('linear' alone on the turning
+// axis stays at r = 1 here, chi2 that of the homogeneous fit.)
+TEST(GradedFit, TheDecoupledFamilyTellsATurningAxisFromASoftSurface) {
+  const OrthotropicMaterial bulk{0.3, 0.6, 0.3, 20};
+  const GradedMaterial turning = GradedMaterial::rotated(GradedMaterial::homogeneous(bulk), 30);
+
+  const FamilyFit rotation = fit_family(turning, "rotation", 0.05, 11);
+  const std::vector<double> truth{0.3, 0.6, 0.3, 20, 30};
+  ASSERT_EQ(rotation.graded.parameters.size(), 5u);
+  for (std::size_t a = 0; a < 5; ++a)
+    EXPECT_LT(std::abs(rotation.graded.parameters[a] - truth[a]), 3.5 * rotation.graded.errors[a])
+        << rotation.graded.parameter_names[a];
+  EXPECT_LT(rotation.graded.chi2, rotation.homogeneous.chi2 - 100);
+
+  const FamilyFit both = fit_family(turning, "linear-rotation", 0.05, 11);
+  ASSERT_EQ(both.graded.parameter_names[4], "surface_ratio");
+  EXPECT_LT(1 - both.graded.parameters[4], 3.5 * both.graded.errors[4]);
+  EXPECT_LT(std::abs(both.graded.parameters[5] - 30), 3.5 * both.graded.errors[5]);
+  // The families are nested: linear-rotation holds rotation (r = 1) and
+  // linear (no rotation), so its optimum lies at or below both of theirs.
+  const FamilyFit linear = fit_family(turning, "linear", 0.05, 11);
+  EXPECT_LE(both.graded.chi2, rotation.graded.chi2 * (1 + 1e-6));
+  EXPECT_LE(both.graded.chi2, linear.graded.chi2 * (1 + 1e-6));
+
+  const FamilyFit soft = fit_family(GradingFamily::named("linear").material(bulk, {0.5}), "linear-rotation", 0.05, 12);
+  EXPECT_LT(std::abs(soft.graded.parameters[4] - 0.5), 3.5 * soft.graded.errors[4]);
+  EXPECT_LT(std::abs(soft.graded.parameters[5]), 3.5 * soft.graded.errors[5]);
+}
 #endif

@@ -84,6 +84,18 @@ GradedMaterial GradedMaterial::power_law(const OrthotropicMaterial& bulk, double
                             bulk.describe());
 }
 
+GradedMaterial GradedMaterial::rotated(const GradedMaterial& base, double surface_rotation_deg) {
+  if (!std::isfinite(surface_rotation_deg)) throw std::invalid_argument("rotated grading: the rotation must be finite");
+  if (surface_rotation_deg == 0) return base;
+  auto at = [moduli = base.moduli_, surface_rotation_deg](double n) {
+    DepthModuli m = moduli(n);
+    m.tau_deg += surface_rotation_deg * n;
+    return m;
+  };
+  return GradedMaterial(at, base.interfaces_,
+                        "axis turned by " + format_double(surface_rotation_deg) + " deg at the surface, " + base.describe());
+}
+
 void GradedMaterial::validate() const {
   if (homogeneous_) return homogeneous_material_.validate();
   std::vector<double> heights;

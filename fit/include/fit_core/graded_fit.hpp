@@ -19,9 +19,12 @@ public:
   //   surface-shear:  delta, stiffness, shear (surface_layer)
   //   power:          exponent, d0            (power_law)
   //   linear:         surface_ratio r         (power_law, exponent 1: moduli r + (1 - r) depth)
+  //   rotation:       surface_rotation_deg    (rotated homogeneous: tau + rotation * n/h)
+  //   linear-rotation: surface_ratio, surface_rotation_deg (rotated linear: r and tau decoupled)
   // Throws std::invalid_argument for another name.
   static GradingFamily named(const std::string& name);
   static std::vector<std::string> names();
+  static std::string names_text();  // "surface, ..., or linear-rotation", for messages
 
   const std::string& name() const { return name_; }
   std::size_t n_extra() const { return extras_.size(); }
@@ -37,7 +40,7 @@ public:
   // A profile's next value of extra i from `value`, `step` away (step > 0,
   // signed by `direction`), kept in range: a thickness in [0.001, 0.999], a
   // ratio in [0.001, 1] (1 is reached: the homogeneous layer), a factor
-  // within a factor 2 per step, the exponent freely.
+  // within a factor 2 per step, an angle or the exponent freely.
   double profile_step(std::size_t i, double value, double step, int direction) const;
   // Whether a profile that reached `value` cannot go further in `direction`.
   bool at_range_end(std::size_t i, double value, int direction) const;
@@ -45,8 +48,9 @@ public:
   std::vector<std::vector<double>> start_grid() const;
 
 private:
-  // unit: a thickness in (0, 1); ratio: (0, 1], 1 the homogeneous layer.
-  enum class Range { unit, ratio, positive, free };
+  // unit: a thickness in (0, 1); ratio: (0, 1], 1 the homogeneous layer;
+  // angle: degrees, free, differenced as tau.
+  enum class Range { unit, ratio, positive, angle, free };
   struct Extra {
     std::string name;
     Range range;

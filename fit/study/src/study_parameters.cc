@@ -107,9 +107,10 @@ void declare(ParameterHandler& prm, const StudyParameters& p) {
                     "orthofit models, each a scan of its own: spectral+fem (spectral search, FE polish: the model "
                     "of record), spectral, fem, graded (spectral+fem, then the moduli graded in depth by 'grading', "
                     "FE). The first one is the report's, and the only one with a jackknife.");
-  prm.declare_entry("grading", p.fit_grading, Patterns::Selection("linear|power|surface|surface-shear"),
+  prm.declare_entry("grading", p.fit_grading, Patterns::Selection("linear|power|surface|surface-shear|rotation|linear-rotation"),
                     "The graded model's family (orthofit --grading): linear (moduli r + (1 - r) depth, r at the "
-                    "surface), power, surface, surface-shear (fit/README.md). Part of the graded fit's key only.");
+                    "surface), power, surface, surface-shear, rotation (the axis tau turning linearly with "
+                    "height), linear-rotation (both) (fit/README.md). Part of the graded fit's key only.");
   prm.declare_entry("seed", std::to_string(p.fit_seed), Patterns::Integer(0), "Seed of the fits' global stage.");
   prm.declare_entry("extra options", p.fit_options, Patterns::Anything(),
                     "Options passed verbatim to orthofit, e.g. '--starts 8'.");

@@ -238,12 +238,13 @@ TEST(GradedFiniteElementLayer, SumRules) {
 
 // The mirror t -> -t maps tau(n) to -tau(n) and theta to -theta: on the
 // symmetric uniform mesh the responses map onto each other to round-off.
+// One axis is written as an expression, its mirror by GradedMaterial::rotated.
 TEST(GradedFiniteElementLayer, MirrorSymmetryOfAGradedAxis) {
   const auto t = grid(141);
   FiniteElementLayer fe(LayerGeometry{});
   fe.use_uniform_mesh(1);
   const BaseResponse a = fe.base_response(graded_material_from_expressions({{"1", "0.6", "0.3", "0.3", "-10+50*n"}}), t);
-  const BaseResponse b = fe.base_response(graded_material_from_expressions({{"1", "0.6", "0.3", "0.3", "10-50*n"}}), t);
+  const BaseResponse b = fe.base_response(GradedMaterial::rotated(GradedMaterial::homogeneous({0.3, 0.6, 0.3, 10}), -50), t);
   double worst = 0, asymmetry = 0;
   for (double theta : {-50.0, 20.0}) {
     std::vector<double> nn_a, tn_a, nn_b, tn_b;
@@ -313,4 +314,26 @@ TEST(GradedFiniteElementLayer, BadGradingsAreRefused) {
   EXPECT_THROW(GradedMaterial::surface_layer({0.3, 0.6, 0.3, 0.0}, 1.5, 0.5), std::invalid_argument);
   EXPECT_THROW(GradedMaterial::power_law({0.3, 0.6, 0.3, 0.0}, 1.0, 0.0), std::invalid_argument);
   EXPECT_EQ(fe.statistics().n_dofs, 0u);
+}
+
+// A rotated grading turns the axis linearly with the height, from the base's
+// tau to tau + rotation at the surface, and leaves every modulus of the
+// grading it turns as it was; no rotation is the grading itself.
+TEST(GradedMaterial, RotatedTurnsTheAxisAndKeepsTheModuli) {
+  const GradedMaterial power = GradedMaterial::power_law({0.3, 0.6, 0.25, 20.0}, 1.0, 0.5);
+  const GradedMaterial turned = GradedMaterial::rotated(power, 30);
+  for (double n : {0.0, 0.25, 0.5, 1.0}) {
+    const DepthModuli a = power.at(n), b = turned.at(n);
+    EXPECT_DOUBLE_EQ(b.tau_deg, 20 + 30 * n) << n;
+    EXPECT_EQ(b.E1, a.E1);
+    EXPECT_EQ(b.E2, a.E2);
+    EXPECT_EQ(b.G, a.G);
+    EXPECT_EQ(b.nu21, a.nu21);
+  }
+  EXPECT_NE(turned.describe(), power.describe());
+  EXPECT_EQ(GradedMaterial::rotated(power, 0).describe(), power.describe());
+  const OrthotropicMaterial bulk{0.3, 0.6, 0.25, 20.0};
+  EXPECT_TRUE(GradedMaterial::rotated(GradedMaterial::homogeneous(bulk), 0).is_homogeneous());
+  EXPECT_FALSE(GradedMaterial::rotated(GradedMaterial::homogeneous(bulk), 1e-3).is_homogeneous());
+  EXPECT_THROW(GradedMaterial::rotated(power, std::nan("")), std::invalid_argument);
 }

@@ -49,6 +49,10 @@ public:
   // depth below the surface: a power law of the depth (the pressure grows like
   // d), regularised at the surface by d0 > 0, equal to `bulk` at the base.
   static GradedMaterial power_law(const OrthotropicMaterial& bulk, double exponent, double d0);
+  // `base` with its orthotropic axis turned by surface_rotation_deg * n/h: tau
+  // unchanged at the base, turned by surface_rotation_deg at the surface (the
+  // fabric of the surface rows need not be the bulk's); `base` itself for 0.
+  static GradedMaterial rotated(const GradedMaterial& base, double surface_rotation_deg);
 
   DepthModuli at(double n_over_h) const { return moduli_(n_over_h); }
   const std::vector<double>& interfaces() const { return interfaces_; }
