@@ -35,7 +35,7 @@ TEST(StudyParameters, AnEmptyFileGivesTheDocumentedDefaults) {
   EXPECT_EQ(p.theta, d.theta);
   EXPECT_EQ(p.alpha, d.alpha);
   EXPECT_EQ(p.fit_models, (std::vector<std::string>{"spectral+fem"}));
-  EXPECT_EQ(p.fit_grading, "linear");
+  EXPECT_EQ(p.fit_gradings, (std::vector<std::string>{"linear"}));
   EXPECT_EQ(p.realizations, 150);
   EXPECT_TRUE(p.critical && p.ensembles && p.fits && p.micro && p.modes);
   EXPECT_EQ(p.modes_preparations, (std::vector<std::string>{"GG"}));
@@ -52,7 +52,7 @@ TEST(StudyParameters, PrintedParametersReadBackToTheSameValues) {
   p.theta = {-45, 45};
   p.dem_options = "--kn 1e3 --budget 600000";
   p.fit_models = {"spectral", "fem", "graded"};
-  p.fit_grading = "surface-shear";
+  p.fit_gradings = {"surface-shear", "linear-rotation"};
   p.launcher = "mpirun -np 8 --hostfile hosts";
   p.modes = false;
   p.critical_alpha = "12:22:1";
@@ -70,7 +70,7 @@ TEST(StudyParameters, PrintedParametersReadBackToTheSameValues) {
   EXPECT_EQ(q.theta, p.theta);
   EXPECT_EQ(q.dem_options, p.dem_options);
   EXPECT_EQ(q.fit_models, p.fit_models);
-  EXPECT_EQ(q.fit_grading, "surface-shear");
+  EXPECT_EQ(q.fit_gradings, p.fit_gradings);
   EXPECT_EQ(q.launcher, p.launcher);
   EXPECT_FALSE(q.modes);
   EXPECT_EQ(q.critical_alpha, "12:22:1");
@@ -117,6 +117,7 @@ TEST(StudyParameters, BadValuesAreRefusedInOneLineNamingTheParameter) {
   check("subsection critical angle\n  set search = binary\nend\n", "search");
   check("subsection fits\n  set models = magic\nend\n", "models");
   check("subsection fits\n  set grading = quadratic\nend\n", "grading");
+  check("subsection fits\n  set grading = linear, rotation, linear\nend\n", "fits/grading");
   check("subsection fits\n  set jackknife groups = -2\nend\n", "jackknife groups");
   check("subsection fits\n  set jackknife = maybe\nend\n", "jackknife");
   check("subsection execution\n  set threads = -1\nend\n", "threads");

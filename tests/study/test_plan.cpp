@@ -250,11 +250,26 @@ TEST(StudyPlan, TheGradedFitIsKeyedByItsGradingAlone) {
   }
   EXPECT_EQ(graded, 2);
   StudyParameters power = p;
-  power.fit_grading = "power";
+  power.fit_gradings = {"power"};
   const StudyPlan other = plan_study(power);
   ASSERT_EQ(other.stages.size(), plan.stages.size());
   for (std::size_t i = 0; i < plan.stages.size(); ++i)
     EXPECT_EQ(other.stages[i].folder != plan.stages[i].folder, plan.stages[i].model == "graded") << plan.stages[i].folder;
+
+  // A second family is a graded fit of its own per preparation, beside the
+  // first, whose folder (its results) stays where it was.
+  StudyParameters both = p;
+  both.fit_gradings = {"linear", "linear-rotation"};
+  std::map<std::string, std::string> folder_of;  // fit_name + preparation -> folder
+  for (const Stage& s : plan_study(both).stages)
+    if (s.kind == StageKind::fit && s.model == "graded") folder_of[s.fit_name() + " " + s.preparation] = s.folder;
+  ASSERT_EQ(folder_of.size(), 4u);
+  for (const Stage& s : plan.stages)
+    if (s.kind == StageKind::fit && s.model == "graded") {
+      EXPECT_EQ(s.fit_name(), "graded linear");
+      EXPECT_EQ(folder_of.at("graded linear " + s.preparation), s.folder);
+      EXPECT_NE(folder_of.at("graded linear-rotation " + s.preparation), s.folder);
+    }
 }
 
 TEST(StudyPlan, OptionsSplitLikeAShell) {

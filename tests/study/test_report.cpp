@@ -154,11 +154,26 @@ TEST(StudyReport, AGradedFitShowsItsGradingAndBothChiSquares) {
   ScratchDir dir;
   StudyParameters p = tiny(dir.file("graded"), 0.5, "");
   p.fit_models = {"spectral", "graded"};
+  p.fit_gradings = {"linear", "linear-rotation"};
   fitted_study(p, 0.4, 2);
   const StudyPlan plan = plan_study(p);
   const StudyFolder f(p.output_folder);
   for (const Stage& s : plan.stages)
-    if (s.kind == StageKind::fit && s.model == "graded")
+    if (s.kind == StageKind::fit && s.grading == "linear-rotation")
+      write_file(f.path(s) + "/scan.csv",
+                 "# kind: orthotropic-fit-scan\n# grading: linear-rotation\n"
+                 "alpha_deg,preparation,G_over_E1,G_over_E1_err,E2_over_E1,E2_over_E1_err,nu21,nu21_err,tau_deg,"
+                 "tau_deg_err,chi2_per_dof,n_points,model,load_depth_over_h,surface_ratio,surface_ratio_err,"
+                 "surface_rotation_deg,surface_rotation_deg_err,corr_surface_ratio_G_over_E1,"
+                 "corr_surface_ratio_E2_over_E1,corr_surface_ratio_nu21,corr_surface_ratio_tau_deg,"
+                 "corr_surface_rotation_deg_G_over_E1,corr_surface_rotation_deg_E2_over_E1,"
+                 "corr_surface_rotation_deg_nu21,corr_surface_rotation_deg_tau_deg,surface_ratio_profile_low,"
+                 "surface_ratio_profile_high,surface_ratio_profile_open,surface_ratio_profile_threshold,"
+                 "surface_rotation_deg_profile_low,surface_rotation_deg_profile_high,surface_rotation_deg_profile_open,"
+                 "surface_rotation_deg_profile_threshold,homogeneous_chi2_per_dof\n"
+                 "0,GG,0.4,0.01,0.8,0.02,0.2,0.01,-2,1,3.2,3130,fem-graded,0,0.8,0.02,3,1,0.1,-0.2,0.05,-0.5,"
+                 "0.1,0.2,0.1,-0.7,0.78,0.82,,30,2,4,,30,4.11\n");
+    else if (s.kind == StageKind::fit && s.model == "graded")
       write_file(f.path(s) + "/scan.csv",
                  "# kind: orthotropic-fit-scan\n# grading: linear\n"
                  "alpha_deg,preparation,G_over_E1,G_over_E1_err,E2_over_E1,E2_over_E1_err,nu21,nu21_err,tau_deg,"
@@ -181,6 +196,17 @@ TEST(StudyReport, AGradedFitShowsItsGradingAndBothChiSquares) {
                         "[0.410, 1.000] open above | 0.5 | 5.25 | 5.25 | 3130 |"),
             std::string::npos)
       << report;
+  // Two extras: each with its correlation and interval, and no distance to the homogeneous layer.
+  EXPECT_NE(report.find("### GG, model graded (grading linear-rotation; the bulk's moduli)\n\n| alpha (deg) | G/E1 | "
+                        "E2/E1 | nu21 | tau (deg) | surface_ratio | its strongest correlation | its profile interval | "
+                        "surface_rotation_deg | its strongest correlation | its profile interval | chi2/dof | "
+                        "chi2/dof homogeneous | points |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+                        "| 0 | 0.400 ± 0.010 | 0.800 ± 0.020 | 0.200 ± 0.010 | -2.0 ± 1.0 | 0.800 ± 0.020 | -0.50 (tau) | "
+                        "[0.780, 0.820] | 3.0 ± 1.0 | -0.70 (tau) | [2.000, 4.000] | 3.20 | 4.11 | 3130 |\n\n"
+                        "The layer's E1, E2, G scale with the height as r + (1 - r) depth"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("In the graded tables, 'its strongest correlation'"), std::string::npos) << report;
   EXPECT_NE(report.find("### GG, model spectral\n\n| alpha (deg) | G/E1 | E2/E1 | nu21 | tau (deg) | chi2/dof | points |\n"
                         "|---|---|---|---|---|---|---|\n"),
             std::string::npos)

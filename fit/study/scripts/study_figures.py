@@ -268,25 +268,33 @@ def figure_graded(sources, figdir):
     fig, axes = plt.subplots(1, 1 + len(extras), figsize=(5.5 * (1 + len(extras)), 4), constrained_layout=True,
                              squeeze=False)
     axes = axes[0]
+    homogeneous_drawn = set()
     for prep, (header, t) in tables:
         t = sorted(t, key=lambda r: num(r["alpha_deg"]))
         alpha = [num(r["alpha_deg"]) for r in t]
-        line, = axes[0].plot(alpha, [num(r["homogeneous_chi2_per_dof"]) for r in t], marker="o", ls="--",
-                             label=f"{prep}, homogeneous")
-        axes[0].plot(alpha, [num(r["chi2_per_dof"]) for r in t], marker="s", color=line.get_color(),
-                     label=f"{prep}, graded ({header.get('grading', '?')})")
+        label = f"{prep}, {header.get('grading', '?')}"
+        line, = axes[0].plot(alpha, [num(r["chi2_per_dof"]) for r in t], marker="s", label=f"{label} (graded)")
+        if prep not in homogeneous_drawn:  # the same homogeneous fit beside every family of a preparation
+            homogeneous_drawn.add(prep)
+            axes[0].plot(alpha, [num(r["homogeneous_chi2_per_dof"]) for r in t], marker="o", ls="--",
+                         color=line.get_color(), label=f"{prep}, homogeneous")
         for ax, e in zip(axes[1:], extras):
+            if not t or e not in t[0]:
+                continue  # another family's parameter
             ax.errorbar(alpha, [num(r[e]) for r in t], yerr=[num(r.get(e + "_err")) for r in t], marker="s",
-                        capsize=3, color=line.get_color(), label=f"{prep}, stated error")
-            if t and e + "_profile_low" in t[0]:
+                        capsize=3, color=line.get_color(), label=f"{label}, stated error")
+            if e + "_profile_low" in t[0]:
                 ax.fill_between(alpha, [num(r[e + "_profile_low"]) for r in t], [num(r[e + "_profile_high"]) for r in t],
-                                color=line.get_color(), alpha=0.2, lw=0, label=f"{prep}, profile interval")
+                                color=line.get_color(), alpha=0.2, lw=0, label=f"{label}, profile interval")
     axes[0].set_ylabel("chi2 / dof")
     axes[0].axhline(1, color="0.6", ls=":")
+    units = {"surface_ratio": " (moduli at the surface / at the base)",
+             "surface_rotation_deg": " (axis at the surface minus at the base, deg)"}
+    homogeneous_value = {"surface_ratio": 1, "surface_rotation_deg": 0}
     for ax, e in zip(axes[1:], extras):
-        ax.set_ylabel(e + (" (moduli at the surface / at the base)" if e == "surface_ratio" else ""))
-        if e == "surface_ratio":
-            ax.axhline(1, color="0.6", ls=":", label="homogeneous")
+        ax.set_ylabel(e + units.get(e, ""))
+        if e in homogeneous_value:
+            ax.axhline(homogeneous_value[e], color="0.6", ls=":", label="homogeneous")
     for ax in axes:
         ax.set_xlabel("alpha (deg)")
         ax.grid(alpha=0.3)

@@ -60,8 +60,12 @@ double modes_seconds(int grains) {
 // theta; graded: the homogeneous fit, then 50 to 130 FE solves, 27 to 49 s
 // per angle at 5 theta on the paper_mu0.1 GG stage, three processes sharing
 // 2 cores: about 27 s of one core; its profile of r, 60 to 90 solves more).
-double fit_seconds(const std::string& model, const StudyParameters& p) {
-  const double per = model == "fem" ? 40 : model == "spectral" ? 0.5 : model == "graded" ? 28 : 0.7;
+// A family of two extras (linear-rotation) searches and profiles about 4
+// times as long: GRADED_TWO_EXTRAS.
+double fit_seconds(const std::string& model, const std::string& grading, const StudyParameters& p) {
+  const bool two_extras = grading == "surface" || grading == "power" || grading == "linear-rotation";
+  const double graded = grading == "surface-shear" ? 28 * 9 : two_extras ? 28 * 4 : 28;
+  const double per = model == "fem" ? 40 : model == "spectral" ? 0.5 : model == "graded" ? graded : 0.7;
   return per * double(p.theta.size()) / 3.0;
 }
 
@@ -209,7 +213,7 @@ Estimate CostModel::model(std::size_t i) const {
       break;
     }
     case StageKind::fit:
-      e.seconds = program_overhead + fit_seconds(s.model, p_) * double(s.inputs.size());
+      e.seconds = program_overhead + fit_seconds(s.model, s.grading, p_) * double(s.inputs.size());
       e.basis = "model";
       break;
     case StageKind::jackknife: {
@@ -228,7 +232,7 @@ Estimate CostModel::model(std::size_t i) const {
         sets += g;
         e.seconds += 2 * program_overhead +
                      (g * n - n) * responses_per_packing(p_) * coarse_graining_seconds(p_.grains) +
-                     g * fit_seconds(s.model, p_);
+                     g * fit_seconds(s.model, s.grading, p_);
       }
       e.basis = "model, " + std::to_string(sets) + " sets to fit";
       break;

@@ -10,6 +10,7 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/patterns.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -107,10 +108,11 @@ void declare(ParameterHandler& prm, const StudyParameters& p) {
                     "orthofit models, each a scan of its own: spectral+fem (spectral search, FE polish: the model "
                     "of record), spectral, fem, graded (spectral+fem, then the moduli graded in depth by 'grading', "
                     "FE). The first one is the report's, and the only one with a jackknife.");
-  prm.declare_entry("grading", p.fit_grading, Patterns::Selection("linear|power|surface|surface-shear|rotation|linear-rotation"),
-                    "The graded model's family (orthofit --grading): linear (moduli r + (1 - r) depth, r at the "
-                    "surface), power, surface, surface-shear, rotation (the axis tau turning linearly with "
-                    "height), linear-rotation (both) (fit/README.md). Part of the graded fit's key only.");
+  prm.declare_entry("grading", join(p.fit_gradings),
+                    Patterns::List(Patterns::Selection("linear|power|surface|surface-shear|rotation|linear-rotation"), 1),
+                    "The graded model's families (orthofit --grading), a graded fit each: linear (moduli r + (1 - r) "
+                    "depth, r at the surface), power, surface, surface-shear, rotation (the axis tau turning "
+                    "linearly with height), linear-rotation (both) (fit/README.md). Part of the graded fits' keys only.");
   prm.declare_entry("seed", std::to_string(p.fit_seed), Patterns::Integer(0), "Seed of the fits' global stage.");
   prm.declare_entry("extra options", p.fit_options, Patterns::Anything(),
                     "Options passed verbatim to orthofit, e.g. '--starts 8'.");
@@ -294,7 +296,10 @@ StudyParameters read_parameters(const std::string& path, const std::string& over
   prm.enter_subsection("fits");
   p.fits = prm.get_bool("enabled");
   p.fit_models = split_list(prm.get("models"));
-  p.fit_grading = prm.get("grading");
+  p.fit_gradings = split_list(prm.get("grading"));
+  for (auto g = p.fit_gradings.begin(); g != p.fit_gradings.end(); ++g)
+    if (std::find(g + 1, p.fit_gradings.end(), *g) != p.fit_gradings.end())
+      bad("fits/grading", "names the family '" + *g + "' twice");
   p.fit_seed = static_cast<unsigned long>(prm.get_integer("seed"));
   p.fit_options = prm.get("extra options");
   p.fit_jackknife = prm.get_bool("jackknife");

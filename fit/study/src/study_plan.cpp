@@ -155,17 +155,19 @@ StudyPlan plan_study(const StudyParameters& p) {
   };
   if (p.fits)
     for (const auto& prep : p.preparations)
-      for (const auto& model : p.fit_models) {
-        Stage s{StageKind::fit, prep};
-        s.model = model;
-        s.key_args = {"orthofit", "--scan", "--model", model, "--seed", std::to_string(p.fit_seed)};
-        // The graded fit's r is profiled: its Gauss-Newton error alone misstates it.
-        if (model == "graded") append(s.key_args, {"--grading", p.fit_grading, "--profile"});
-        append(s.key_args, fit_words);
-        s.inputs = ensembles_of(prep);
-        finish(s, plan, prep + "_" + model, "fits");
-        plan.stages.push_back(s);
-      }
+      for (const auto& model : p.fit_models)
+        for (const auto& grading : model == "graded" ? p.fit_gradings : std::vector<std::string>{""}) {
+          Stage s{StageKind::fit, prep};
+          s.model = model;
+          s.grading = grading;
+          s.key_args = {"orthofit", "--scan", "--model", model, "--seed", std::to_string(p.fit_seed)};
+          // The graded fit's extras are profiled: their Gauss-Newton errors alone misstate them.
+          if (!grading.empty()) append(s.key_args, {"--grading", grading, "--profile"});
+          append(s.key_args, fit_words);
+          s.inputs = ensembles_of(prep);
+          finish(s, plan, prep + "_" + model, "fits");
+          plan.stages.push_back(s);
+        }
   if (p.micro)
     for (const auto& prep : p.preparations)
       for (std::size_t e : ensembles_of(prep)) {

@@ -60,12 +60,12 @@ MeanError mean_error(const std::vector<double>& v) {
 // The done stages' tables.
 struct Results {
   std::map<std::string, Table> critical;                         // preparation
-  std::map<std::pair<std::string, std::string>, Table> fits;     // (preparation, model)
+  std::map<std::pair<std::string, std::string>, Table> fits;     // (preparation, Stage::fit_name)
   std::map<std::pair<std::string, double>, Table> micro;         // (preparation, alpha)
   std::map<std::pair<std::string, double>, MeanError> fabric_axis;  // (preparation, alpha), deg from n
   std::map<std::pair<std::string, double>, Table> modes;         // (preparation, alpha)
   std::map<std::pair<std::string, double>, std::string> modes_dir;
-  std::map<std::pair<std::string, std::string>, std::string> fit_dir;  // (preparation, model)
+  std::map<std::pair<std::string, std::string>, std::string> fit_dir;  // (preparation, Stage::fit_name)
   std::map<std::pair<std::string, std::string>, Table> jackknife;      // (preparation, model)
   std::map<std::pair<std::string, std::string>, std::string> jackknife_dir;
   // The jackknife table of a fit, or nullptr.
@@ -99,8 +99,8 @@ Results collect(const StudyPlan& plan, const StudyFolder& f) {
     switch (s.kind) {
       case StageKind::critical: r.critical[s.preparation] = read_table(dir + "/scan.csv"); break;
       case StageKind::fit:
-        r.fits[{s.preparation, s.model}] = read_table(dir + "/scan.csv");
-        r.fit_dir[{s.preparation, s.model}] = dir;
+        r.fits[{s.preparation, s.fit_name()}] = read_table(dir + "/scan.csv");
+        r.fit_dir[{s.preparation, s.fit_name()}] = dir;
         break;
       case StageKind::micro: {
         const Table& summary = r.micro[{s.preparation, s.alpha_deg}] = read_table(dir + "/micro_summary.csv");
@@ -152,6 +152,20 @@ bool ends_with(const std::string& s, const std::string& end) {
 // The extra parameters of a graded fit's table (orthofit --scan --model
 // graded): its columns beyond the homogeneous table's, errors, correlations
 // and profiles aside.
+// What a graded table's family does to the layer (orthofit --grading).
+std::string grading_description(const std::string& grading) {
+  const std::string linear = "E1, E2, G scale with the height as r + (1 - r) depth, r the surface's over the base's "
+                             "(r = 1 is the homogeneous layer, the family's limit)";
+  const std::string rotation = "the orthotropic axis turns linearly with the height, from tau at the base to tau + "
+                               "surface_rotation_deg at the surface (0: the homogeneous layer)";
+  if (grading == "linear") return "The layer's " + linear + "; nu21 and tau are the same at every height.";
+  if (grading == "rotation") return "The layer's moduli are the bulk's at every height, and " + rotation + ".";
+  if (grading == "linear-rotation")
+    return "The layer's " + linear + ", and " + rotation + ": the softening and the turning of the axis, which the "
+           "linear grading alone may confuse through its correlation with tau, are fitted together.";
+  return "The layer's moduli vary with the height by the grading '" + grading + "' (fit/README.md, \"Graded fit\").";
+}
+
 std::vector<std::string> grading_columns(const Table& t) {
   static const std::set<std::string> standard{"alpha_deg",  "preparation", "G_over_E1", "E2_over_E1", "nu21",
                                               "tau_deg",    "chi2_per_dof", "n_points", "model", "load_depth_over_h",
@@ -637,8 +651,9 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
     for (const auto& [key, t] : r.fits) {
       const std::vector<std::string> extras = grading_columns(t);
       const bool graded = t.header.count("grading") > 0;
-      o << "### " << key.first << ", model " << key.second;
-      if (graded) o << " (grading " << t.header.at("grading") << "; the bulk's moduli)";
+      o << "### " << key.first << ", model ";
+      if (graded) o << "graded (grading " << t.header.at("grading") << "; the bulk's moduli)";
+      else o << key.second;
       o << "\n\n| alpha (deg) | G/E1 | E2/E1 | nu21 | tau (deg) |";
       // Only a graded table has extras; a one-parameter grading also its distance to the homogeneous layer.
       const bool one_extra = extras.size() == 1;
@@ -661,21 +676,20 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
         if (graded) o << fixed(t.number(i, "homogeneous_chi2_per_dof"), 2) << " | ";
         o << format_double(t.number(i, "n_points")) << " |\n";
       }
-      if (graded)
-        o << "\nThe layer's moduli E1, E2, G scale with the height by the grading's parameters (linear: r + (1 - r) "
-             "depth, r the surface's over the base's; r = 1 is the homogeneous layer, the family's limit); nu21 "
-             "and tau are the same at every height. 'its strongest correlation' is the bulk parameter most "
+      if (graded) o << "\n" << grading_description(t.header.at("grading")) << "\n";
+      o << "\n";
+    }
+    if (std::any_of(r.fits.begin(), r.fits.end(), [](const auto& f) { return f.second.header.count("grading") > 0; }))
+      o << "In the graded tables, 'its strongest correlation' is the bulk parameter most "
              "correlated with the grading's in the fit's covariance: near +-1 the data fix only a combination of "
              "the two, and neither alone. 'its profile interval' is where chi2, the other parameters refitted at each "
              "value, rises by less than one stated error's worth above its minimum (orthofit --profile): it is exact "
              "where the Gauss-Newton error is only local, and 'open' where chi2 did not rise that far before the "
-             "range's end (r = 1) or the profile's last point. 'homogeneous layer at' is the square root of the "
+             "range's end (r = 1) or the profile's last point. 'homogeneous layer at' (a one-parameter grading) is the square root of the "
              "rise of chi2 from the graded fit to the homogeneous one in those units: how many errors the data put "
              "between the grading and none. Both count only the noise of the profiles; the jackknife below finds "
              "the homogeneous fits' errors larger than stated, and would widen these too. 'chi2/dof homogeneous' "
-             "is the homogeneous FE fit's on the same mesh.\n";
-      o << "\n";
-    }
+             "is the homogeneous FE fit's on the same mesh.\n\n";
     if (!r.fits.empty()) write_jackknife_section(o, r, root);
     if (!r.micro.empty()) {
       o << "## Microstructure (bulk, mean ± standard error over packings)\n\n"

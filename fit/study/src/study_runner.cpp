@@ -51,7 +51,7 @@ std::string progress_of(const Stage& s, const StudyParameters& p, const StudyFol
 std::string stage_label(const Stage& s) {
   std::ostringstream l;
   l << kind_name(s.kind) << " " << s.preparation;
-  if (s.kind == StageKind::fit || s.kind == StageKind::jackknife) l << " " << s.model;
+  if (s.kind == StageKind::fit || s.kind == StageKind::jackknife) l << " " << s.fit_name();
   if (s.kind == StageKind::ensemble || s.kind == StageKind::micro || s.kind == StageKind::modes)
     l << " alpha " << s.alpha_deg;
   return l.str();

@@ -46,7 +46,7 @@ struct StudyParameters {
   // subsection fits
   bool fits = true;
   std::vector<std::string> fit_models{"spectral+fem"};  // the first is the model of record
-  std::string fit_grading = "linear";  // the graded model's family (orthofit --grading)
+  std::vector<std::string> fit_gradings{"linear"};  // the graded model's families (orthofit --grading), a fit each
   unsigned long fit_seed = 1;
   std::string fit_options;  // verbatim to orthofit
   bool fit_jackknife = false;  // a jackknife stage per fit of the model of record (fit/study/scripts/jackknife_fits.py)

@@ -27,7 +27,8 @@ struct Stage {
   StageKind kind;
   std::string preparation;
   double alpha_deg = 0;              // ensemble, micro, modes
-  std::string model;                 // fit
+  std::string model;                 // fit, jackknife
+  std::string grading;               // a graded fit: its family (orthofit --grading)
   std::vector<std::string> key_args; // program, subcommand and result-changing options
   std::vector<std::size_t> inputs;   // the stages it reads: ensembles (fit, micro, modes), a fit (jackknife)
   std::string key_note;              // a result-changing choice that is not an argument
@@ -36,6 +37,8 @@ struct Stage {
   std::string extent;                // ensemble: "realizations: N"
   // What stage.key holds once the stage is done: the key and the extent computed.
   std::string done_mark() const { return extent.empty() ? key : key + extent + "\n"; }
+  // A fit's model, and a graded fit's family after it: "graded linear".
+  std::string fit_name() const { return grading.empty() ? model : model + " " + grading; }
   std::string folder;                // relative to the output folder: "ensembles/GG_alpha10-3fa2c1d9e0"
 };
 
