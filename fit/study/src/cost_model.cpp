@@ -60,8 +60,10 @@ double modes_seconds(int grains) {
 // theta; graded: the homogeneous fit, then 50 to 130 FE solves, 27 to 49 s
 // per angle at 5 theta on the paper_mu0.1 GG stage, three processes sharing
 // 2 cores: about 27 s of one core; its profile of r, 60 to 90 solves more).
-// A family of two extras (linear-rotation) searches and profiles about 4
-// times as long: GRADED_TWO_EXTRAS.
+// A family of two extras searches and profiles about 4 times as long:
+// linear-rotation on paper_mu0.5 GG at 100 packings, 5 theta, took 1.3 to 11
+// min of wall per angle (43 min for ten) as one of three processes on 2
+// cores, about 170 s of one core per angle against the linear's 47.
 double fit_seconds(const std::string& model, const std::string& grading, const StudyParameters& p) {
   const bool two_extras = grading == "surface" || grading == "power" || grading == "linear-rotation";
   const double graded = grading == "surface-shear" ? 28 * 9 : two_extras ? 28 * 4 : 28;
