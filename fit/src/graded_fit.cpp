@@ -138,8 +138,6 @@ std::vector<std::vector<double>> GradingFamily::start_grid() const {
 
 // ---------------------------------------------------------------- GradedFit
 
-const std::vector<double> GradedFit::start_tau_offsets_deg{0, -30, 30};
-
 GradedFit::GradedFit(GradingFamily family, FitOptions options) : family_(std::move(family)), options_(options) {}
 
 GradedMaterial GradedFit::material(const std::vector<double>& p) const {
@@ -152,33 +150,20 @@ GradedFitResult GradedFit::fit(ProfileMisfit& misfit, const OrthotropicMaterial&
   const auto start = std::chrono::steady_clock::now();
   const std::size_t evaluations_before = misfit.evaluations();
   const double model_seconds_before = misfit.model_seconds();
+  const OrthotropicMaterial bulk = homogeneous.canonical();
   GradedFitResult r;
   r.start_chi2 = std::numeric_limits<double>::infinity();
-  // The bulk's axis is screened too: where the grading is strong the graded
-  // optimum's tau lies 20 to 40 deg from the homogeneous one, along a valley
-  // of (r, tau) that a search from the homogeneous tau may not cross (GG 9
-  // deg of paper_mu0.5 at 100 packings: stopped at chi2 166100, r 0.625,
-  // tau -31, where the decoupled family found 113449 at r 0.457).
-  OrthotropicMaterial bulk;
-  for (double tau_offset : start_tau_offsets_deg) {
-    OrthotropicMaterial trial = homogeneous.canonical();
-    trial.tau_deg += tau_offset;
-    trial = trial.canonical();
-    for (const auto& extras : family_.start_grid()) {
-      const double c = safe_chi2(misfit, family_.material(trial, extras));
-      if (c < r.start_chi2) {
-        r.start_chi2 = c;
-        r.start_extras = extras;
-        r.start_tau_offset_deg = tau_offset;
-        bulk = trial;
-      }
+  for (const auto& extras : family_.start_grid()) {
+    const double c = safe_chi2(misfit, family_.material(bulk, extras));
+    if (c < r.start_chi2) {
+      r.start_chi2 = c;
+      r.start_extras = extras;
     }
   }
   if (!(r.start_chi2 < failed_chi2)) throw std::runtime_error("graded fit: the model failed at every start point");
   if (options_.progress)
     options_.progress("graded (" + family_.name() + "): start chi2 = " + format_double(r.start_chi2) +
-                      " (best of " + std::to_string(start_tau_offsets_deg.size() * family_.start_grid().size()) +
-                      " gradings of the homogeneous bulk, its tau turned by " + format_double(r.start_tau_offset_deg) + " deg)");
+                      " (homogeneous bulk, best of " + std::to_string(family_.start_grid().size()) + " gradings)");
   const std::size_t grid_evaluations = misfit.evaluations() - evaluations_before;
   const double grid_model_seconds = misfit.model_seconds() - model_seconds_before, grid_seconds = seconds_since(start);
   r = optimize(misfit, bulk, r);

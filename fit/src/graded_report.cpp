@@ -164,7 +164,6 @@ void write_graded_json(std::ostream& out, const ProfileSet& data, const GradedRu
   }
   if (!run.profiles.empty()) j["profiles"] = profiles;
   j["start_extras"] = g.start_extras;
-  j["start_tau_offset_deg"] = g.start_tau_offset_deg;
   j["start_chi2"] = g.start_chi2;
   j["evaluations"] = g.evaluations;
   j["time_s"] = g.seconds;

@@ -118,8 +118,7 @@ TEST(GradedFit, RecoversASurfaceLayerFromTheHomogeneousOptimum) {
   EXPECT_LT(r.chi2_per_dof, 1.6);
   EXPECT_GT(r.chi2_per_dof, 0.5);
   EXPECT_TRUE(r.identifiable);
-  // The budget, the start grid at each start tau, the Jacobian.
-  EXPECT_LE(r.evaluations, 6u * 40u + 6u * GradedFit::start_tau_offsets_deg.size() + 12u);
+  EXPECT_LE(r.evaluations, 6u * 40u + 6u + 12u);  // the budget, the start grid, the Jacobian
 }
 
 namespace {

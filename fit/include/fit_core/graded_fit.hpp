@@ -90,7 +90,6 @@ struct GradedFitResult {
   std::size_t n_points = 0, evaluations = 0;
   double seconds = 0, model_seconds = 0;
   std::vector<double> start_extras;  // best of the start grid
-  double start_tau_offset_deg = 0;   // its bulk's tau minus the homogeneous optimum's
   double start_chi2 = 0;
   int restarts = 0;  // searches made again from a profile's lower point (fit_graded_layer)
 };
@@ -99,12 +98,8 @@ class GradedFit {
 public:
   GradedFit(GradingFamily family, FitOptions options = {});
 
-  // The bulk's tau of the start screen, from the homogeneous optimum's.
-  static const std::vector<double> start_tau_offsets_deg;
-
-  // From the best of the family's start grid on the homogeneous optimum
-  // `homogeneous` as bulk, its tau turned by each start_tau_offsets_deg:
-  // Levenberg-Marquardt on the residuals of
+  // From the homogeneous optimum `homogeneous` (the bulk) and the best extras
+  // of the family's start grid: Levenberg-Marquardt on the residuals of
   // `misfit` (a graded model: FE) in the admissible coordinates, then the
   // covariance of all parameters from central differences.
   GradedFitResult fit(ProfileMisfit& misfit, const OrthotropicMaterial& homogeneous) const;
