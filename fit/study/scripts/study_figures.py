@@ -288,8 +288,7 @@ def figure_graded(sources, figdir):
                                 color=line.get_color(), alpha=0.2, lw=0, label=f"{label}, profile interval")
     axes[0].set_ylabel("chi2 / dof")
     axes[0].axhline(1, color="0.6", ls=":")
-    units = {"surface_ratio": " (moduli at the surface / at the base)",
-             "surface_rotation_deg": " (axis at the surface minus at the base, deg)"}
+    units = {"surface_ratio": " r (surface / base moduli)", "surface_rotation_deg": " (surface - base axis)"}
     homogeneous_value = {"surface_ratio": 1, "surface_rotation_deg": 0}
     for ax, e in zip(axes[1:], extras):
         ax.set_ylabel(e + units.get(e, ""))
