@@ -78,6 +78,36 @@ FiniteElementOptions coarse() {
   return o;
 }
 
+std::vector<Profile> synthetic_profiles(const GradedMaterial& truth, double realization_noise, unsigned long seed) {
+  SyntheticProfileOptions o;
+  o.seed = seed;
+  o.realization_noise = realization_noise;
+  o.theta_deg = {-60, 0, 60};
+  LayerGeometry g;
+  g.width_over_h = o.width_over_h;
+  FiniteElementLayer generator(g, coarse());
+  return make_synthetic_profiles(generator, truth, o, "test");
+}
+
+// Synthetic profiles of `truth` at theta -60, 0 and 60 deg (the noise of 150
+// realizations of standard deviation `realization_noise`, seed `seed`), the
+// coarse FE and the spectral misfits on them, and their homogeneous fit
+// (spectral search, FE polish): where every graded fit here starts.
+struct SyntheticLayer {
+  SyntheticLayer(const GradedMaterial& truth, double realization_noise, unsigned long seed)
+      : data(synthetic_profiles(truth, realization_noise, seed), {"theta-60", "theta+0", "theta+60"}),
+        fem(data,
+            [](const LayerGeometry& geometry) -> std::unique_ptr<LayerModel> {
+              return std::make_unique<FiniteElementLayer>(geometry, coarse());
+            }),
+        spectral(data, layer_model_factory("spectral")),
+        homogeneous(OrthotropicFit().fit(fem, spectral)) {}
+  SyntheticLayer(const SyntheticLayer&) = delete;  // the misfits hold the data by reference
+  ProfileSet data;
+  ProfileMisfit fem, spectral;
+  FitResult homogeneous;
+};
+
 }  // namespace
 
 // Profiles of a soft surface sheet (delta = 0.15, moduli x 0.2) with the noise
@@ -90,24 +120,10 @@ FiniteElementOptions coarse() {
 TEST(GradedFit, RecoversASurfaceLayerFromTheHomogeneousOptimum) {
   const OrthotropicMaterial bulk{0.3, 0.6, 0.3, 20};
   const std::vector<double> truth{0.3, 0.6, 0.3, 20, 0.15, 0.2};
-  SyntheticProfileOptions o;
-  o.material = bulk;
-  o.seed = 7;
-  o.realization_noise = 0.15;
-  o.theta_deg = {-60, 0, 60};
-  LayerGeometry g;
-  g.width_over_h = o.width_over_h;
-  FiniteElementLayer generator(g, coarse());
-  const ProfileSet data(make_synthetic_profiles(generator, GradedMaterial::surface_layer(bulk, 0.15, 0.2), o, "test"),
-                        {"theta-60", "theta+0", "theta+60"});
+  SyntheticLayer layer(GradedMaterial::surface_layer(bulk, 0.15, 0.2), 0.15, 7);
+  const FitResult& homogeneous = layer.homogeneous;
 
-  const LayerModelFactory fem_factory = [](const LayerGeometry& geometry) -> std::unique_ptr<LayerModel> {
-    return std::make_unique<FiniteElementLayer>(geometry, coarse());
-  };
-  ProfileMisfit fem(data, fem_factory), spectral(data, layer_model_factory("spectral"));
-  const FitResult homogeneous = OrthotropicFit().fit(fem, spectral);
-
-  const GradedFitResult r = GradedFit(GradingFamily::named("surface")).fit(fem, homogeneous.material);
+  const GradedFitResult r = GradedFit(GradingFamily::named("surface")).fit(layer.fem, homogeneous.material);
   ASSERT_EQ(r.parameters.size(), 6u);
   std::printf("[ figures  ] homogeneous chi2/dof %.3f, graded %.3f after %zu FE evaluations\n", homogeneous.chi2_per_dof,
               r.chi2_per_dof, r.evaluations);
@@ -133,24 +149,11 @@ struct LinearGradingCase {
 // Synthetic profiles of a linearly graded layer (surface over base r_true),
 // fitted homogeneous, then graded 'linear', then profiled along r.
 LinearGradingCase fit_and_profile_linear(double r_true, double realization_noise, unsigned long seed) {
-  const OrthotropicMaterial bulk{0.3, 0.6, 0.3, 20};
-  SyntheticProfileOptions o;
-  o.material = bulk;
-  o.seed = seed;
-  o.realization_noise = realization_noise;
-  o.theta_deg = {-60, 0, 60};
-  LayerGeometry g;
-  g.width_over_h = o.width_over_h;
-  FiniteElementLayer generator(g, coarse());
   const GradingFamily linear = GradingFamily::named("linear");
-  const ProfileSet data(make_synthetic_profiles(generator, linear.material(bulk, {r_true}), o, "test"),
-                        {"theta-60", "theta+0", "theta+60"});
-  const LayerModelFactory fem_factory = [](const LayerGeometry& geometry) -> std::unique_ptr<LayerModel> {
-    return std::make_unique<FiniteElementLayer>(geometry, coarse());
-  };
-  ProfileMisfit fem(data, fem_factory), spectral(data, layer_model_factory("spectral"));
+  SyntheticLayer layer(linear.material({0.3, 0.6, 0.3, 20}, {r_true}), realization_noise, seed);
+  ProfileMisfit& fem = layer.fem;
   LinearGradingCase c;
-  c.homogeneous = OrthotropicFit().fit(fem, spectral);
+  c.homogeneous = layer.homogeneous;
   const GradedFit fit(linear);
   c.graded = fit.fit(fem, c.homogeneous.material);
   c.profile = fit.profile(fem, c.graded, 0);
@@ -207,35 +210,14 @@ TEST(GradedFit, ProfileEndsAtTheHomogeneousFitWhereTheRatioIsOne) {
 }
 namespace {
 
-struct FamilyFit {
-  FitResult homogeneous;
-  GradedFitResult graded;
-};
-
-// Synthetic profiles of `truth` (the noise of 150 realizations of standard
-// deviation `realization_noise`, seed `seed`), fitted homogeneous, then graded
-// by `family` from that optimum.
-FamilyFit fit_family(const GradedMaterial& truth, const std::string& family, double realization_noise, unsigned long seed) {
-  SyntheticProfileOptions o;
-  o.seed = seed;
-  o.realization_noise = realization_noise;
-  o.theta_deg = {-60, 0, 60};
-  LayerGeometry g;
-  g.width_over_h = o.width_over_h;
-  FiniteElementLayer generator(g, coarse());
-  const ProfileSet data(make_synthetic_profiles(generator, truth, o, "test"), {"theta-60", "theta+0", "theta+60"});
-  const LayerModelFactory fem_factory = [](const LayerGeometry& geometry) -> std::unique_ptr<LayerModel> {
-    return std::make_unique<FiniteElementLayer>(geometry, coarse());
-  };
-  ProfileMisfit fem(data, fem_factory), spectral(data, layer_model_factory("spectral"));
-  FamilyFit f;
-  f.homogeneous = OrthotropicFit().fit(fem, spectral);
-  f.graded = GradedFit(GradingFamily::named(family)).fit(fem, f.homogeneous.material);
-  std::printf("[ figures  ] %s: homogeneous chi2 %.1f, graded %.1f;", family.c_str(), f.homogeneous.chi2, f.graded.chi2);
-  for (std::size_t a = 0; a < f.graded.parameters.size(); ++a)
-    std::printf(" %s %.4f +- %.4f", f.graded.parameter_names[a].c_str(), f.graded.parameters[a], f.graded.errors[a]);
+// The graded fit of `family` from the layer's homogeneous optimum, printed.
+GradedFitResult fit_family(SyntheticLayer& layer, const std::string& family) {
+  const GradedFitResult g = GradedFit(GradingFamily::named(family)).fit(layer.fem, layer.homogeneous.material);
+  std::printf("[ figures  ] %s: homogeneous chi2 %.1f, graded %.1f;", family.c_str(), layer.homogeneous.chi2, g.chi2);
+  for (std::size_t a = 0; a < g.parameters.size(); ++a)
+    std::printf(" %s %.4f +- %.4f", g.parameter_names[a].c_str(), g.parameters[a], g.errors[a]);
   std::printf("\n");
-  return f;
+  return g;
 }
 
 }  // namespace
@@ -253,28 +235,28 @@ FamilyFit fit_family(const GradedMaterial& truth, const std::string& family, dou
 // axis stays at r = 1 here, chi2 that of the homogeneous fit.)
 TEST(GradedFit, TheDecoupledFamilyTellsATurningAxisFromASoftSurface) {
   const OrthotropicMaterial bulk{0.3, 0.6, 0.3, 20};
-  const GradedMaterial turning = GradedMaterial::rotated(GradedMaterial::homogeneous(bulk), 30);
+  SyntheticLayer turning(GradedMaterial::rotated(GradedMaterial::homogeneous(bulk), 30), 0.05, 11);
 
-  const FamilyFit rotation = fit_family(turning, "rotation", 0.05, 11);
+  const GradedFitResult rotation = fit_family(turning, "rotation");
   const std::vector<double> truth{0.3, 0.6, 0.3, 20, 30};
-  ASSERT_EQ(rotation.graded.parameters.size(), 5u);
+  ASSERT_EQ(rotation.parameters.size(), 5u);
   for (std::size_t a = 0; a < 5; ++a)
-    EXPECT_LT(std::abs(rotation.graded.parameters[a] - truth[a]), 3.5 * rotation.graded.errors[a])
-        << rotation.graded.parameter_names[a];
-  EXPECT_LT(rotation.graded.chi2, rotation.homogeneous.chi2 - 100);
+    EXPECT_LT(std::abs(rotation.parameters[a] - truth[a]), 3.5 * rotation.errors[a]) << rotation.parameter_names[a];
+  EXPECT_LT(rotation.chi2, turning.homogeneous.chi2 - 100);
 
-  const FamilyFit both = fit_family(turning, "linear-rotation", 0.05, 11);
-  ASSERT_EQ(both.graded.parameter_names[4], "surface_ratio");
-  EXPECT_LT(1 - both.graded.parameters[4], 3.5 * both.graded.errors[4]);
-  EXPECT_LT(std::abs(both.graded.parameters[5] - 30), 3.5 * both.graded.errors[5]);
+  const GradedFitResult both = fit_family(turning, "linear-rotation");
+  ASSERT_EQ(both.parameter_names[4], "surface_ratio");
+  EXPECT_LT(1 - both.parameters[4], 3.5 * both.errors[4]);
+  EXPECT_LT(std::abs(both.parameters[5] - 30), 3.5 * both.errors[5]);
   // The families are nested: linear-rotation holds rotation (r = 1) and
   // linear (no rotation), so its optimum lies at or below both of theirs.
-  const FamilyFit linear = fit_family(turning, "linear", 0.05, 11);
-  EXPECT_LE(both.graded.chi2, rotation.graded.chi2 * (1 + 1e-6));
-  EXPECT_LE(both.graded.chi2, linear.graded.chi2 * (1 + 1e-6));
+  const GradedFitResult linear = fit_family(turning, "linear");
+  EXPECT_LE(both.chi2, rotation.chi2 * (1 + 1e-6));
+  EXPECT_LE(both.chi2, linear.chi2 * (1 + 1e-6));
 
-  const FamilyFit soft = fit_family(GradingFamily::named("linear").material(bulk, {0.5}), "linear-rotation", 0.05, 12);
-  EXPECT_LT(std::abs(soft.graded.parameters[4] - 0.5), 3.5 * soft.graded.errors[4]);
-  EXPECT_LT(std::abs(soft.graded.parameters[5]), 3.5 * soft.graded.errors[5]);
+  SyntheticLayer soft(GradingFamily::named("linear").material(bulk, {0.5}), 0.05, 12);
+  const GradedFitResult soft_fit = fit_family(soft, "linear-rotation");
+  EXPECT_LT(std::abs(soft_fit.parameters[4] - 0.5), 3.5 * soft_fit.errors[4]);
+  EXPECT_LT(std::abs(soft_fit.parameters[5]), 3.5 * soft_fit.errors[5]);
 }
 #endif
