@@ -1,6 +1,10 @@
 # fit: the orthotropic fit of the continuum models to response profiles.
 # fit_core needs only fem_models (spectral layer) and NLopt; the deal.II FE
 # model is wired in when fem_fe exists (GRANULAR_FIT_WITH_FE).
+# The graded families' names and sizes (one header), for the study too.
+add_library(fit_catalog INTERFACE)
+target_include_directories(fit_catalog INTERFACE include)
+
 add_library(fit_core
   src/profile_set.cpp
   src/profile_sampling.cpp
@@ -14,7 +18,7 @@ add_library(fit_core
   src/graded_fit.cpp
   src/graded_report.cpp)
 target_include_directories(fit_core PUBLIC include)
-target_link_libraries(fit_core PUBLIC fem_models ${NLOPT_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(fit_core PUBLIC fit_catalog fem_models ${NLOPT_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 if(TARGET fem_fe)
   target_link_libraries(fit_core PUBLIC fem_fe)
   target_compile_definitions(fit_core PUBLIC GRANULAR_FIT_WITH_FE)

@@ -45,6 +45,7 @@ struct Settings {
   std::optional<double> load_depth_over_h;  // --load-depth-over-h: instead of the headers'
   unsigned long seed = 1;
   int starts = 0, screen = 0;
+  int axis_starts = 3;  // --model graded
 };
 
 // A scratch folder removed when it goes out of scope (figure inputs that the
@@ -191,7 +192,7 @@ GradedRun graded_run(const ProfileSet& data, const Settings& s, const std::strin
   FitRun inputs;
   report_inputs(data, inputs);
   const FitOptions options = fit_options(s);
-  GradedRun run = fit_graded_layer(data, GradingFamily::named(s.grading), options, s.profile);
+  GradedRun run = fit_graded_layer(data, GradingFamily::named(s.grading), options, {s.axis_starts, s.profile});
   run.homogeneous.sum_rules = inputs.sum_rules;
   describe_run(run.homogeneous, data, options, s, command);
   print_table(std::cout, run.homogeneous);
@@ -360,6 +361,10 @@ int main(int argc, char** argv) {
              "--model graded: also profile chi2 along each grading parameter (the others refitted at each value) for "
              "its interval, where chi2 rises by one stated error's worth; about as many FE solves again",
              s.profile);
+    cli.option("axis-starts",
+               "--model graded: searches from the homogeneous optimum with its axis turned by k 180/N deg, "
+               "k = 0 .. N-1, keeping the lowest (a graded optimum may lie in another valley of tau); N times the cost",
+               s.axis_starts);
     cli.option("residuals", "--model graded: write the residuals of both fits per theta and t to this CSV", s.residuals);
     cli.option("json", "write the fit result as JSON to this file", s.json);
     cli.option("plot", "write a PNG figure (data with error bars and the fit; --scan: parameters vs alpha)", s.plot);
@@ -384,8 +389,9 @@ int main(int argc, char** argv) {
     }
     if (s.model != "spectral" && s.model != "fem" && s.model != "spectral+fem" && s.model != "graded")
       throw UsageError("--model must be spectral, fem, spectral+fem or graded, got '" + s.model + "'");
-    if (s.model != "graded" && (cli.given("grading") || cli.given("residuals") || s.profile))
-      throw UsageError("--grading, --residuals and --profile are for --model graded");
+    if (s.model != "graded" && (cli.given("grading") || cli.given("residuals") || cli.given("axis-starts") || s.profile))
+      throw UsageError("--grading, --residuals, --axis-starts and --profile are for --model graded");
+    if (s.axis_starts < 1) throw UsageError("--axis-starts must be >= 1, got " + std::to_string(s.axis_starts));
     if (s.model == "graded") {
       const auto names = GradingFamily::names();
       if (std::find(names.begin(), names.end(), s.grading) == names.end())

@@ -33,7 +33,9 @@ GradingFamily GradingFamily::named(const std::string& name) {
 }
 
 std::vector<std::string> GradingFamily::names() {
-  return {"surface", "surface-shear", "power", "linear", "rotation", "linear-rotation"};
+  std::vector<std::string> all;
+  for (const GradingCatalogEntry& e : grading_catalog) all.emplace_back(e.name);
+  return all;
 }
 
 std::string GradingFamily::names_text() {
@@ -138,7 +140,10 @@ std::vector<std::vector<double>> GradingFamily::start_grid() const {
 
 // ---------------------------------------------------------------- GradedFit
 
-GradedFit::GradedFit(GradingFamily family, FitOptions options) : family_(std::move(family)), options_(options) {}
+GradedFit::GradedFit(GradingFamily family, FitOptions options, int axis_starts)
+    : family_(std::move(family)), options_(options), axis_starts_(axis_starts) {
+  if (axis_starts < 1) throw std::invalid_argument("graded fit: axis starts must be >= 1, not " + std::to_string(axis_starts));
+}
 
 GradedMaterial GradedFit::material(const std::vector<double>& p) const {
   if (p.size() != 4 + family_.n_extra()) throw std::invalid_argument("graded fit: wrong number of parameters");
@@ -146,50 +151,78 @@ GradedMaterial GradedFit::material(const std::vector<double>& p) const {
 }
 
 
+namespace {
+// The bulk with its stiff axis turned by `degrees`, tau kept in (-90, 90]
+// (the material has period 180 deg in tau).
+OrthotropicMaterial turned(const OrthotropicMaterial& bulk, double degrees) {
+  OrthotropicMaterial m = bulk;
+  m.tau_deg = std::remainder(m.tau_deg + degrees, 180.0);
+  if (m.tau_deg <= -90) m.tau_deg += 180;
+  return m;
+}
+}  // namespace
+
 GradedFitResult GradedFit::fit(ProfileMisfit& misfit, const OrthotropicMaterial& homogeneous) const {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t evaluations_before = misfit.evaluations();
   const double model_seconds_before = misfit.model_seconds();
-  const OrthotropicMaterial bulk = homogeneous.canonical();
-  GradedFitResult r;
-  r.start_chi2 = std::numeric_limits<double>::infinity();
-  for (const auto& extras : family_.start_grid()) {
-    const double c = safe_chi2(misfit, family_.material(bulk, extras));
-    if (c < r.start_chi2) {
-      r.start_chi2 = c;
-      r.start_extras = extras;
+  const OrthotropicMaterial canonical = homogeneous.canonical();
+  const auto grid = family_.start_grid();
+  GradedFitResult best;
+  std::vector<double> start_tau, start_chi2;
+  for (int k = 0; k < axis_starts_; ++k) {
+    // Start k: the bulk's axis turned by k 180/n, with the best extras of the grid there.
+    const OrthotropicMaterial bulk = turned(canonical, 180.0 * k / axis_starts_);
+    GradedFitResult r;
+    r.start_chi2 = std::numeric_limits<double>::infinity();
+    for (const auto& extras : grid) {
+      const double c = safe_chi2(misfit, family_.material(bulk, extras));
+      if (c < r.start_chi2) {
+        r.start_chi2 = c;
+        r.start_extras = extras;
+      }
     }
+    if (!(r.start_chi2 < failed_chi2)) {
+      if (options_.progress) options_.progress("graded (" + family_.name() + "): the model failed at every start of axis start " + std::to_string(k + 1));
+      continue;
+    }
+    start_tau.push_back(bulk.tau_deg);
+    if (options_.progress)
+      options_.progress("graded (" + family_.name() + "): start chi2 = " + format_double(r.start_chi2) + " (bulk tau " +
+                        format_double(start_tau.back()) + " deg, best of " + std::to_string(grid.size()) + " gradings)");
+    r = search(misfit, bulk, r);
+    start_chi2.push_back(r.chi2);
+    if (start_chi2.size() == 1 || r.chi2 < best.chi2) best = r;
   }
-  if (!(r.start_chi2 < failed_chi2)) throw std::runtime_error("graded fit: the model failed at every start point");
-  if (options_.progress)
-    options_.progress("graded (" + family_.name() + "): start chi2 = " + format_double(r.start_chi2) +
-                      " (homogeneous bulk, best of " + std::to_string(family_.start_grid().size()) + " gradings)");
-  const std::size_t grid_evaluations = misfit.evaluations() - evaluations_before;
-  const double grid_model_seconds = misfit.model_seconds() - model_seconds_before, grid_seconds = seconds_since(start);
-  r = optimize(misfit, bulk, r);
-  r.evaluations += grid_evaluations;
-  r.model_seconds += grid_model_seconds;
-  r.seconds += grid_seconds;
-  return r;
+  if (start_chi2.empty()) throw std::runtime_error("graded fit: the model failed at every start point");
+  best = describe(misfit, best);
+  best.axis_start_tau = start_tau;
+  best.axis_start_chi2 = start_chi2;
+  best.evaluations = misfit.evaluations() - evaluations_before;
+  best.model_seconds = misfit.model_seconds() - model_seconds_before;
+  best.seconds = seconds_since(start);
+  return best;
 }
 
 GradedFitResult GradedFit::fit_from(ProfileMisfit& misfit, const std::vector<double>& p) const {
   if (p.size() != 4 + family_.n_extra()) throw std::invalid_argument("graded fit: wrong number of parameters");
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t evaluations_before = misfit.evaluations();
+  const double model_seconds_before = misfit.model_seconds();
   GradedFitResult r;
   r.start_extras.assign(p.begin() + 4, p.end());
   r.start_chi2 = safe_chi2(misfit, material(p));
   if (!(r.start_chi2 < failed_chi2)) throw std::runtime_error("graded fit: the model failed at the start point");
-  return optimize(misfit, material_of({{p[0], p[1], p[2], p[3]}}).canonical(), r);
+  r = describe(misfit, search(misfit, material_of({{p[0], p[1], p[2], p[3]}}).canonical(), r));
+  r.evaluations = misfit.evaluations() - evaluations_before;
+  r.model_seconds = misfit.model_seconds() - model_seconds_before;
+  r.seconds = seconds_since(start);
+  return r;
 }
 
-GradedFitResult GradedFit::optimize(ProfileMisfit& misfit, const OrthotropicMaterial& bulk, GradedFitResult r) const {
-  const auto start = std::chrono::steady_clock::now();
+GradedFitResult GradedFit::search(ProfileMisfit& misfit, const OrthotropicMaterial& bulk, GradedFitResult r) const {
   const std::size_t evaluations_before = misfit.evaluations();
-  const double model_seconds_before = misfit.model_seconds();
   const std::size_t n_extra = family_.n_extra(), n_parameters = 4 + n_extra;
-  auto progress = [&](const std::string& line) {
-    if (options_.progress) options_.progress("graded (" + family_.name() + "): " + line);
-  };
 
   // Search coordinates: the admissible ones of the bulk, then the extras'.
   auto material_at_search = [&](const Eigen::VectorXd& y) {
@@ -218,18 +251,26 @@ GradedFitResult GradedFit::optimize(ProfileMisfit& misfit, const OrthotropicMate
 
   // The optimum in the reported parameters, bulk canonical (a twin bulk is the
   // same layer: every family scales all moduli of a sheet together).
-  std::vector<double> p(n_parameters);
+  r.parameters.assign(n_parameters, 0.0);
   const Parameters bulk_p = parameters_of(material_at({{y[0], y[1], y[2], y[3]}}).canonical());
-  for (int a = 0; a < 4; ++a) p[std::size_t(a)] = bulk_p[std::size_t(a)];
-  for (std::size_t i = 0; i < n_extra; ++i) p[4 + i] = family_.from_search(i, y[long(4 + i)]);
-  const GradedMaterial optimum = material(p);
+  for (int a = 0; a < 4; ++a) r.parameters[std::size_t(a)] = bulk_p[std::size_t(a)];
+  for (std::size_t i = 0; i < n_extra; ++i) r.parameters[4 + i] = family_.from_search(i, y[long(4 + i)]);
+  const GradedMaterial optimum = material(r.parameters);
   r.chi2 = misfit.chi2(optimum);
-  progress("optimum chi2 = " + format_double(r.chi2) + " at " + optimum.describe() + ", " +
-           std::to_string(misfit.evaluations() - evaluations_before) + " evaluations");
+  if (options_.progress)
+    options_.progress("graded (" + family_.name() + "): optimum chi2 = " + format_double(r.chi2) + " at " +
+                      optimum.describe() + ", " + std::to_string(misfit.evaluations() - evaluations_before) + " evaluations");
+  return r;
+}
+
+GradedFitResult GradedFit::describe(ProfileMisfit& misfit, GradedFitResult r) const {
+  const std::size_t n_extra = family_.n_extra(), n_parameters = 4 + n_extra;
+  const std::vector<double>& p = r.parameters;
+  const GradedMaterial optimum = material(p);
 
   // Jacobian in the reported parameters, central differences.
   std::vector<double> h(n_parameters);
-  const Parameters bulk_h = moduli_difference_steps(bulk_p);
+  const Parameters bulk_h = moduli_difference_steps({{p[0], p[1], p[2], p[3]}});
   for (int a = 0; a < 4; ++a) h[std::size_t(a)] = bulk_h[std::size_t(a)];
   for (std::size_t i = 0; i < n_extra; ++i) h[4 + i] = family_.difference_step(i, p[4 + i]);
   Eigen::MatrixXd J(long(misfit.n_residuals()), long(n_parameters));
@@ -250,7 +291,6 @@ GradedFitResult GradedFit::optimize(ProfileMisfit& misfit, const OrthotropicMate
   r.family = family_.name();
   r.parameter_names = {parameter_names.begin(), parameter_names.end()};
   for (std::size_t i = 0; i < n_extra; ++i) r.parameter_names.push_back(family_.extra_name(i));
-  r.parameters = p;
   r.identifiable = pc.identifiable;
   r.covariance.assign(n_parameters, std::vector<double>(n_parameters));
   r.correlation = r.covariance;
@@ -267,9 +307,6 @@ GradedFitResult GradedFit::optimize(ProfileMisfit& misfit, const OrthotropicMate
   r.grading = optimum.describe();
   r.n_points = misfit.n_residuals();
   r.chi2_per_dof = r.chi2 / std::max(1.0, double(r.n_points) - double(n_parameters));
-  r.evaluations = misfit.evaluations() - evaluations_before;
-  r.model_seconds = misfit.model_seconds() - model_seconds_before;
-  r.seconds = seconds_since(start);
   return r;
 }
 

@@ -32,20 +32,21 @@ std::string open_sides(const ExtraProfile& p) {
 }  // namespace
 
 GradedRun fit_graded_layer(const ProfileSet& data, const GradingFamily& family, const FitOptions& options,
-                           bool profile) {
+                           const GradedSearch& search) {
   if (!fe_model_available()) throw std::invalid_argument("the graded fit needs the FE model (deal.II build)");
   ProfileMisfit fem(data, layer_model_factory("fem")), spectral(data, layer_model_factory("spectral"));
   const OrthotropicFit homogeneous(options);
   GradedRun run;
   run.homogeneous.result = homogeneous.fit(fem, spectral);
   run.homogeneous_residuals = fem.residuals(run.homogeneous.result.material);
-  const GradedFit graded(family, options);
+  const GradedFit graded(family, options, search.axis_starts);
   run.graded = graded.fit(fem, run.homogeneous.result.material);
+  const std::vector<double> axis_start_tau = run.graded.axis_start_tau, axis_start_chi2 = run.graded.axis_start_chi2;
   // A profile that finds chi2 below the optimum has found the search stopped
   // short on a valley: the fit is made again from that point, then profiled
   // again (each round lowers chi2; measured on the shipped studies, one round
   // at most).
-  for (int round = 0; profile; ++round) {
+  for (int round = 0; search.profile; ++round) {
     run.profiles.clear();
     for (std::size_t i = 0; i < family.n_extra(); ++i) run.profiles.push_back(graded.profile(fem, run.graded, i));
     const auto lowest = std::min_element(run.profiles.begin(), run.profiles.end(),
@@ -53,6 +54,8 @@ GradedRun fit_graded_layer(const ProfileSet& data, const GradingFamily& family, 
     if (round == max_profile_restarts || !(lowest->chi2_min < run.graded.chi2 * (1 - profile_restart_tolerance))) break;
     run.graded = graded.fit_from(fem, lowest->at_min);
     run.graded.restarts = round + 1;
+    run.graded.axis_start_tau = axis_start_tau;
+    run.graded.axis_start_chi2 = axis_start_chi2;
   }
   const GradedMaterial optimum = graded.material(run.graded.parameters);
   run.graded_residuals = fem.residuals(optimum);
@@ -102,6 +105,12 @@ void print_graded_table(std::ostream& out, const ProfileSet& data, const GradedR
   std::snprintf(line, sizeof line, "  %zu FE evaluations, %.1f s (%.1f s in the model)\n", g.evaluations, g.seconds,
                 g.model_seconds);
   out << line;
+  if (g.axis_start_tau.size() > 1) {
+    out << "  axis starts (bulk tau deg: chi2 reached):";
+    for (std::size_t k = 0; k < g.axis_start_tau.size(); ++k)
+      out << (k ? ", " : " ") << format_double(g.axis_start_tau[k]) << ": " << format_double(g.axis_start_chi2[k]);
+    out << "\n";
+  }
   if (g.restarts > 0) out << "  searched again from a profile's lower point " << g.restarts << " time(s)\n";
   for (const ExtraProfile& p : run.profiles) {
     std::snprintf(line, sizeof line, "  profile of %s: [%.5f%s, %.5f%s], where chi2 rises by %.3f (one stated error); %zu FE evaluations\n",
@@ -153,6 +162,10 @@ void write_graded_json(std::ostream& out, const ProfileSet& data, const GradedRu
   j["covariance"] = cov;
   j["identifiable"] = g.identifiable;
   j["restarts_from_profile"] = g.restarts;
+  json axis_starts = json::array();
+  for (std::size_t k = 0; k < g.axis_start_tau.size(); ++k)
+    axis_starts.push_back({{"tau_deg", g.axis_start_tau[k]}, {"chi2", g.axis_start_chi2[k]}});
+  j["axis_starts"] = axis_starts;
   json profiles = json::array();
   for (const ExtraProfile& p : run.profiles) {
     json points = json::array();

@@ -21,7 +21,7 @@ add_library(granular_study
   src/folder_lock.cpp)
 target_include_directories(granular_study PUBLIC include)
 deal_ii_setup_target(granular_study)
-target_link_libraries(granular_study granular_io)
+target_link_libraries(granular_study granular_io fit_catalog)
 # The executables it runs, found in the build tree when not beside it.
 target_compile_definitions(granular_study PRIVATE
   GRANULAR_STUDY_DEM_LAYER="$<TARGET_FILE:dem-layer>" GRANULAR_STUDY_ORTHOFIT="$<TARGET_FILE:orthofit>")

@@ -88,8 +88,10 @@ fit_cli_test(fit_cli_graded_bad_family EXIT 2 ONE_LINE_ERROR OUTPUT "orthofit: e
 fit_cli_test(fit_cli_graded_scan_no_residuals EXIT 2 ONE_LINE_ERROR
              OUTPUT "orthofit: error: --residuals is for one alpha \\(no --scan\\)"
              COMMAND $<TARGET_FILE:orthofit> ${fit_data}/GG_scan --scan --model graded --grading linear --residuals ${out}/r.csv)
+fit_cli_test(fit_cli_graded_no_axis_start EXIT 2 ONE_LINE_ERROR OUTPUT "orthofit: error: --axis-starts must be >= 1, got 0"
+             COMMAND $<TARGET_FILE:orthofit> ${fit_data}/GG_alpha10 --model graded --grading linear --axis-starts 0)
 fit_cli_test(fit_cli_grading_needs_graded EXIT 2 ONE_LINE_ERROR
-             OUTPUT "orthofit: error: --grading, --residuals and --profile are for --model graded"
+             OUTPUT "orthofit: error: --grading, --residuals, --axis-starts and --profile are for --model graded"
              COMMAND $<TARGET_FILE:orthofit> ${fit_data}/GG_alpha10 --model spectral --grading power)
 
 if(TARGET crosscheck_core)

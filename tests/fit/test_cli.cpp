@@ -226,7 +226,7 @@ TEST_F(Cli, OrthofitRefusesProfilesOfDifferentLoadDepths) {
 #ifdef GRANULAR_FIT_WITH_FE
 // orthofit --scan --model graded (linear grading) on two homogeneous
 // synthetic layers (alpha 0 and 10, 150-realization noise): one table row per
-// alpha, sorted, with the graded bulk under the homogeneous table's columns,
+// alpha (one axis start, for time), sorted, with the graded bulk under the homogeneous table's columns,
 // the surface ratio and its error and the homogeneous chi2/dof; the JSON
 // array holds the same numbers; a row is the single-alpha graded fit of that
 // folder (the same code path, bit for bit); and since the layers are
@@ -244,7 +244,7 @@ TEST_F(Cli, OrthofitScansGradedFitsOneRowPerAlpha) {
                 .exit_code, 0);
   const fs::path table = dir_ / "graded.csv", json_path = dir_ / "graded.json";
   const CommandResult r = run(std::string(ORTHOFIT_EXE) + " --scan " + scan.string() +
-                              " --model graded --grading linear --profile --quiet --table " + table.string() +
+                              " --model graded --grading linear --axis-starts 1 --profile --quiet --table " + table.string() +
                               " --json " + json_path.string());
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
 
@@ -295,6 +295,8 @@ TEST_F(Cli, OrthofitScansGradedFitsOneRowPerAlpha) {
     const double ratio = std::stod(row.at("surface_ratio")), ratio_err = std::stod(row.at("surface_ratio_err"));
     EXPECT_TRUE(ratio == 1 || std::abs(ratio - 1) < 3 * ratio_err) << ratio << " +- " << ratio_err;
     ASSERT_EQ(j[i]["parameter_order"][4], "surface_ratio");
+    ASSERT_EQ(j[i]["axis_starts"].size(), 1u);  // the homogeneous axis alone
+    EXPECT_EQ(j[i]["axis_starts"][0]["tau_deg"].get<double>(), j[i]["homogeneous"]["tau_deg"].get<double>());
     for (std::size_t b = 0; b < 4; ++b) {
       const std::string column = "corr_surface_ratio_" + j[i]["parameter_order"][b].get<std::string>();
       EXPECT_EQ(j[i]["correlations"][4][b].get<double>(), std::stod(row.at(column))) << column;
@@ -321,7 +323,7 @@ TEST_F(Cli, OrthofitScansGradedFitsOneRowPerAlpha) {
 
   const fs::path single = dir_ / "single.json";
   ASSERT_EQ(run(std::string(ORTHOFIT_EXE) + " " + (scan / "a").string() +
-                " --model graded --grading linear --quiet --json " + single.string())
+                " --model graded --grading linear --axis-starts 1 --quiet --json " + single.string())
                 .exit_code, 0);
   std::ifstream sin(single);
   const nlohmann::json one = nlohmann::json::parse(sin);

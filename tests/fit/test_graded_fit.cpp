@@ -35,6 +35,12 @@ TEST(GradingFamily, SearchCoordinatesRoundTripAndStayInRange) {
     }
   }
   EXPECT_THROW(GradingFamily::named("base"), std::invalid_argument);
+  // The catalog that the study reads holds every family with its size.
+  ASSERT_EQ(GradingFamily::names().size(), grading_catalog.size());
+  for (const GradingCatalogEntry& e : grading_catalog)
+    EXPECT_EQ(GradingFamily::named(std::string(e.name)).n_extra(), e.n_extra) << e.name;
+  EXPECT_EQ(grading_catalog_entry("base"), nullptr);
+  EXPECT_EQ(grading_names_joined("|"), "surface|surface-shear|power|linear|rotation|linear-rotation");
   // A search that drives r to 1 in floating point has reached the linear
   // family's limit, the homogeneous layer (it threw, as a power law of d0 = inf).
   const GradingFamily linear = GradingFamily::named("linear");
@@ -258,5 +264,31 @@ TEST(GradedFit, TheDecoupledFamilyTellsATurningAxisFromASoftSurface) {
   const GradedFitResult soft_fit = fit_family(soft, "linear-rotation");
   EXPECT_LT(std::abs(soft_fit.parameters[4] - 0.5), 3.5 * soft_fit.errors[4]);
   EXPECT_LT(std::abs(soft_fit.parameters[5]), 3.5 * soft_fit.errors[5]);
+}
+
+// Axis starts: a search begun 60 deg off the layer's axis (the homogeneous
+// optimum, tau 14.1 for a layer of tau 20, turned by hand to 74.1) is turned
+// by 0, 60 and 120 deg; the lowest of the three searches is the result, and
+// it recovers the linear layer (r = 0.5) within 3.5 stated sigma.  Measured
+// (seed 13): all three reach chi2 867.83, since this layer has one valley of
+// tau; the DEM layer with two (GG 9 deg, fit/README.md) is data, not a test.
+TEST(GradedFit, AxisStartsTurnTheBulkAndKeepTheLowestSearch) {
+  const GradingFamily linear = GradingFamily::named("linear");
+  const std::vector<double> truth{0.3, 0.6, 0.3, 20, 0.5};
+  SyntheticLayer layer(linear.material({0.3, 0.6, 0.3, 20}, {0.5}), 0.05, 13);
+  OrthotropicMaterial off = layer.homogeneous.material;
+  off.tau_deg += 60;
+  const GradedFitResult g = GradedFit(linear, {}, 3).fit(layer.fem, off);
+  ASSERT_EQ(g.axis_start_tau.size(), 3u);
+  ASSERT_EQ(g.axis_start_chi2.size(), 3u);
+  std::printf("[ figures  ] axis starts at tau %.2f, %.2f, %.2f deg reach chi2 %.2f, %.2f, %.2f\n", g.axis_start_tau[0],
+              g.axis_start_tau[1], g.axis_start_tau[2], g.axis_start_chi2[0], g.axis_start_chi2[1], g.axis_start_chi2[2]);
+  EXPECT_NEAR(g.axis_start_tau[0], off.tau_deg, 1e-9);
+  EXPECT_NEAR(g.axis_start_tau[1], off.tau_deg + 60 - 180, 1e-9);
+  EXPECT_NEAR(g.axis_start_tau[2], off.tau_deg + 120 - 180, 1e-9);
+  EXPECT_EQ(g.chi2, *std::min_element(g.axis_start_chi2.begin(), g.axis_start_chi2.end()));
+  for (std::size_t a = 0; a < truth.size(); ++a)
+    EXPECT_LT(std::abs(g.parameters[a] - truth[a]), 3.5 * g.errors[a]) << g.parameter_names[a];
+  EXPECT_THROW(GradedFit(linear, {}, 0), std::invalid_argument);
 }
 #endif

@@ -53,6 +53,7 @@ TEST(StudyParameters, PrintedParametersReadBackToTheSameValues) {
   p.dem_options = "--kn 1e3 --budget 600000";
   p.fit_models = {"spectral", "fem", "graded"};
   p.fit_gradings = {"surface-shear", "linear-rotation"};
+  p.fit_axis_starts = 5;
   p.launcher = "mpirun -np 8 --hostfile hosts";
   p.modes = false;
   p.critical_alpha = "12:22:1";
@@ -71,6 +72,7 @@ TEST(StudyParameters, PrintedParametersReadBackToTheSameValues) {
   EXPECT_EQ(q.dem_options, p.dem_options);
   EXPECT_EQ(q.fit_models, p.fit_models);
   EXPECT_EQ(q.fit_gradings, p.fit_gradings);
+  EXPECT_EQ(q.fit_axis_starts, 5);
   EXPECT_EQ(q.launcher, p.launcher);
   EXPECT_FALSE(q.modes);
   EXPECT_EQ(q.critical_alpha, "12:22:1");
@@ -119,6 +121,7 @@ TEST(StudyParameters, BadValuesAreRefusedInOneLineNamingTheParameter) {
   check("subsection fits\n  set grading = quadratic\nend\n", "grading");
   check("subsection fits\n  set grading = linear, rotation, linear\nend\n", "fits/grading");
   check("subsection fits\n  set jackknife groups = -2\nend\n", "jackknife groups");
+  check("subsection fits\n  set axis starts = 0\nend\n", "axis starts");
   check("subsection fits\n  set jackknife = maybe\nend\n", "jackknife");
   check("subsection execution\n  set threads = -1\nend\n", "threads");
   check("set no such thing = 1\n", "no such thing");

@@ -228,8 +228,8 @@ TEST(StudyPlan, AJackknifePerFitFollowsItsFit) {
   }
 }
 
-// The graded model is a fit of its own, keyed by its grading: a changed
-// grading changes the graded fits and nothing else, and leaves the
+// The graded model is a fit of its own, keyed by its grading and its axis
+// starts: a change of either changes the graded fits and nothing else, and leaves the
 // homogeneous fits' folders as they were without a graded model.
 TEST(StudyPlan, TheGradedFitIsKeyedByItsGradingAlone) {
   StudyParameters p = small();
@@ -241,7 +241,7 @@ TEST(StudyPlan, TheGradedFitIsKeyedByItsGradingAlone) {
     if (s.kind == StageKind::fit && s.model == "graded") {
       ++graded;
       EXPECT_EQ(s.key_args, (std::vector<std::string>{"orthofit", "--scan", "--model", "graded", "--seed", "1",
-                                                      "--grading", "linear", "--profile"}));
+                                                      "--grading", "linear", "--axis-starts", "3", "--profile"}));
       continue;
     }
     const std::string label =
@@ -255,6 +255,12 @@ TEST(StudyPlan, TheGradedFitIsKeyedByItsGradingAlone) {
   ASSERT_EQ(other.stages.size(), plan.stages.size());
   for (std::size_t i = 0; i < plan.stages.size(); ++i)
     EXPECT_EQ(other.stages[i].folder != plan.stages[i].folder, plan.stages[i].model == "graded") << plan.stages[i].folder;
+  StudyParameters one_start = p;
+  one_start.fit_axis_starts = 1;
+  const StudyPlan single = plan_study(one_start);
+  ASSERT_EQ(single.stages.size(), plan.stages.size());
+  for (std::size_t i = 0; i < plan.stages.size(); ++i)
+    EXPECT_EQ(single.stages[i].folder != plan.stages[i].folder, plan.stages[i].model == "graded") << plan.stages[i].folder;
 
   // A second family is a graded fit of its own per preparation, beside the
   // first, whose folder (its results) stays where it was.

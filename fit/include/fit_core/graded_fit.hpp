@@ -5,6 +5,7 @@
 #pragma once
 
 #include "fem_models/graded_material.hpp"
+#include "fit_core/grading_catalog.hpp"
 #include "fit_core/misfit.hpp"
 #include "fit_core/orthotropic_fit.hpp"
 
@@ -21,7 +22,7 @@ public:
   //   linear:         surface_ratio r         (power_law, exponent 1: moduli r + (1 - r) depth)
   //   rotation:       surface_rotation_deg    (rotated homogeneous: tau + rotation * n/h)
   //   linear-rotation: surface_ratio, surface_rotation_deg (rotated linear: r and tau decoupled)
-  // Throws std::invalid_argument for another name.
+  // The names are grading_catalog's.  Throws std::invalid_argument for another name.
   static GradingFamily named(const std::string& name);
   static std::vector<std::string> names();
   static std::string names_text();  // "surface, ..., or linear-rotation", for messages
@@ -89,19 +90,26 @@ struct GradedFitResult {
   double chi2 = 0, chi2_per_dof = 0;
   std::size_t n_points = 0, evaluations = 0;
   double seconds = 0, model_seconds = 0;
-  std::vector<double> start_extras;  // best of the start grid
+  std::vector<double> start_extras;  // best of the start grid (of the best axis start)
   double start_chi2 = 0;
+  // GradedFit::fit: the bulk tau of each axis start and the chi2 its search
+  // reached (the result is the lowest).
+  std::vector<double> axis_start_tau, axis_start_chi2;
   int restarts = 0;  // searches made again from a profile's lower point (fit_graded_layer)
 };
 
 class GradedFit {
 public:
-  GradedFit(GradingFamily family, FitOptions options = {});
+  // axis_starts: searches from the homogeneous bulk with its axis turned by
+  // k 180/axis_starts deg, k = 0 .. axis_starts - 1 (a graded layer's optimum
+  // may lie in another valley of tau than the homogeneous one's).
+  GradedFit(GradingFamily family, FitOptions options = {}, int axis_starts = 1);
 
-  // From the homogeneous optimum `homogeneous` (the bulk) and the best extras
-  // of the family's start grid: Levenberg-Marquardt on the residuals of
-  // `misfit` (a graded model: FE) in the admissible coordinates, then the
-  // covariance of all parameters from central differences.
+  // For each axis start, from the homogeneous optimum `homogeneous` (the
+  // bulk) turned and the best extras of the family's start grid there:
+  // Levenberg-Marquardt on the residuals of `misfit` (a graded model: FE) in
+  // the admissible coordinates.  The lowest optimum, with the covariance of
+  // all parameters from central differences.
   GradedFitResult fit(ProfileMisfit& misfit, const OrthotropicMaterial& homogeneous) const;
   // The same search and covariance from the parameter vector `start` (bulk
   // 4, then the extras): e.g. a profile's point below the optimum.
@@ -117,11 +125,13 @@ public:
   const GradingFamily& family() const { return family_; }
 
 private:
-  // Levenberg-Marquardt from `bulk` and r.start_extras, then the covariance;
-  // fills r but its start.
-  GradedFitResult optimize(ProfileMisfit& misfit, const OrthotropicMaterial& bulk, GradedFitResult r) const;
+  // Levenberg-Marquardt from `bulk` and r.start_extras: r's parameters and chi2.
+  GradedFitResult search(ProfileMisfit& misfit, const OrthotropicMaterial& bulk, GradedFitResult r) const;
+  // The covariance, errors, names and chi2/dof of the optimum r.parameters.
+  GradedFitResult describe(ProfileMisfit& misfit, GradedFitResult r) const;
   GradingFamily family_;
   FitOptions options_;
+  int axis_starts_ = 1;
 };
 
 }  // namespace granular

@@ -23,10 +23,14 @@ struct GradedRun {
   std::vector<ExtraProfile> profiles;  // of each extra parameter, when asked for
 };
 
-// Needs the FE model (std::invalid_argument otherwise).  profile: also the
-// chi2 profile of every extra parameter about the graded optimum.
+struct GradedSearch {
+  int axis_starts = 1;   // GradedFit's: searches from the homogeneous axis turned by k 180/axis_starts
+  bool profile = false;  // also the chi2 profile of every extra parameter about the graded optimum
+};
+
+// Needs the FE model (std::invalid_argument otherwise).
 GradedRun fit_graded_layer(const ProfileSet& data, const GradingFamily& family, const FitOptions& options,
-                           bool profile = false);
+                           const GradedSearch& search = {});
 
 // chi2 per point of sigma_nn and sigma_tn of every input, both fits.
 struct ResidualSummary {

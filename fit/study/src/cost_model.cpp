@@ -1,6 +1,7 @@
 #include "granular_study/cost_model.hpp"
 
 #include "granular_study/study_table.hpp"
+#include "fit_core/grading_catalog.hpp"
 
 #include "granular_io/atomic_file.hpp"
 #include "granular_io/command_line.hpp"
@@ -63,10 +64,15 @@ double modes_seconds(int grains) {
 // A family of two extras searches and profiles about 4 times as long:
 // linear-rotation on paper_mu0.5 GG at 100 packings, 5 theta, took 1.3 to 11
 // min of wall per angle (43 min for ten) as one of three processes on 2
-// cores, about 170 s of one core per angle against the linear's 47.
+// cores, about 170 s of one core per angle against the linear's 47.  Hence
+// the square of the extras' count (three: extrapolated).  Each axis start
+// beyond the first adds about 0.45 of a one-start fit (its search; the
+// profile is made once): linear at GG 9 deg, 100 packings, took about 170,
+// 340 and 524 FE solves with 1, 3 and 4 starts, and its profile ~80 more.
 double fit_seconds(const std::string& model, const std::string& grading, const StudyParameters& p) {
-  const bool two_extras = grading == "surface" || grading == "power" || grading == "linear-rotation";
-  const double graded = grading == "surface-shear" ? 28 * 9 : two_extras ? 28 * 4 : 28;
+  const GradingCatalogEntry* family = grading_catalog_entry(grading);
+  const double n_extra = family ? double(family->n_extra) : 1.0;
+  const double graded = 28 * n_extra * n_extra * (1 + 0.45 * (p.fit_axis_starts - 1));
   const double per = model == "fem" ? 40 : model == "spectral" ? 0.5 : model == "graded" ? graded : 0.7;
   return per * double(p.theta.size()) / 3.0;
 }

@@ -3,6 +3,7 @@
 // study: the rest of granular-study uses StudyParameters.
 #include "granular_study/study_parameters.hpp"
 
+#include "fit_core/grading_catalog.hpp"
 #include "granular_io/command_line.hpp"
 #include "granular_io/profile.hpp"
 
@@ -109,10 +110,14 @@ void declare(ParameterHandler& prm, const StudyParameters& p) {
                     "of record), spectral, fem, graded (spectral+fem, then the moduli graded in depth by 'grading', "
                     "FE). The first one is the report's, and the only one with a jackknife.");
   prm.declare_entry("grading", join(p.fit_gradings),
-                    Patterns::List(Patterns::Selection("linear|power|surface|surface-shear|rotation|linear-rotation"), 1),
+                    Patterns::List(Patterns::Selection(grading_names_joined("|")), 1),
                     "The graded model's families (orthofit --grading), a graded fit each: linear (moduli r + (1 - r) "
                     "depth, r at the surface), power, surface, surface-shear, rotation (the axis tau turning "
                     "linearly with height), linear-rotation (both) (fit/README.md). Part of the graded fits' keys only.");
+  prm.declare_entry("axis starts", std::to_string(p.fit_axis_starts), Patterns::Integer(1),
+                    "Searches of each graded fit, from the homogeneous optimum with its axis turned by k 180/N deg "
+                    "(orthofit --axis-starts): one start stopped in another valley of tau on paper_mu0.5 GG at 9 deg "
+                    "(chi2 166100 against 115747). Part of the graded fits' keys only.");
   prm.declare_entry("seed", std::to_string(p.fit_seed), Patterns::Integer(0), "Seed of the fits' global stage.");
   prm.declare_entry("extra options", p.fit_options, Patterns::Anything(),
                     "Options passed verbatim to orthofit, e.g. '--starts 8'.");
@@ -300,6 +305,7 @@ StudyParameters read_parameters(const std::string& path, const std::string& over
   for (auto g = p.fit_gradings.begin(); g != p.fit_gradings.end(); ++g)
     if (std::find(g + 1, p.fit_gradings.end(), *g) != p.fit_gradings.end())
       bad("fits/grading", "names the family '" + *g + "' twice");
+  p.fit_axis_starts = int(prm.get_integer("axis starts"));
   p.fit_seed = static_cast<unsigned long>(prm.get_integer("seed"));
   p.fit_options = prm.get("extra options");
   p.fit_jackknife = prm.get_bool("jackknife");

@@ -162,7 +162,8 @@ StudyPlan plan_study(const StudyParameters& p) {
           s.grading = grading;
           s.key_args = {"orthofit", "--scan", "--model", model, "--seed", std::to_string(p.fit_seed)};
           // The graded fit's extras are profiled: their Gauss-Newton errors alone misstate them.
-          if (!grading.empty()) append(s.key_args, {"--grading", grading, "--profile"});
+          if (!grading.empty())
+            append(s.key_args, {"--grading", grading, "--axis-starts", std::to_string(p.fit_axis_starts), "--profile"});
           append(s.key_args, fit_words);
           s.inputs = ensembles_of(prep);
           finish(s, plan, prep + "_" + model, "fits");

@@ -47,6 +47,7 @@ struct StudyParameters {
   bool fits = true;
   std::vector<std::string> fit_models{"spectral+fem"};  // the first is the model of record
   std::vector<std::string> fit_gradings{"linear"};  // the graded model's families (orthofit --grading), a fit each
+  int fit_axis_starts = 3;  // orthofit --axis-starts of the graded fits
   unsigned long fit_seed = 1;
   std::string fit_options;  // verbatim to orthofit
   bool fit_jackknife = false;  // a jackknife stage per fit of the model of record (fit/study/scripts/jackknife_fits.py)

@@ -1,0 +1,42 @@
+// The graded model's families by name, with the number of their extra
+// parameters: the one list that orthofit (GradingFamily) and the study (its
+// parameter file, its cost model) read.  Plain C++, no library needed.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace granular {
+
+struct GradingCatalogEntry {
+  std::string_view name;
+  std::size_t n_extra;  // parameters beside the bulk's four
+  std::string_view extras;  // their names, for help texts
+};
+
+inline constexpr std::array<GradingCatalogEntry, 6> grading_catalog{{
+    {"surface", 2, "delta, stiffness"},
+    {"surface-shear", 3, "delta, stiffness, shear"},
+    {"power", 2, "exponent, d0"},
+    {"linear", 1, "surface_ratio"},
+    {"rotation", 1, "surface_rotation_deg"},
+    {"linear-rotation", 2, "surface_ratio, surface_rotation_deg"},
+}};
+
+// The entry of `name`; nullptr for a name not in the catalog.
+inline const GradingCatalogEntry* grading_catalog_entry(std::string_view name) {
+  for (const GradingCatalogEntry& e : grading_catalog)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+// The names joined by `separator` ("|" for a deal.II Patterns::Selection).
+inline std::string grading_names_joined(std::string_view separator) {
+  std::string text;
+  for (const GradingCatalogEntry& e : grading_catalog) text += (text.empty() ? "" : std::string(separator)) + std::string(e.name);
+  return text;
+}
+
+}  // namespace granular
