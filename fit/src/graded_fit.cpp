@@ -28,6 +28,7 @@ GradingFamily GradingFamily::named(const std::string& name) {
   else if (name == "linear") f.extras_ = {ratio};
   else if (name == "rotation") f.extras_ = {rotation};
   else if (name == "linear-rotation") f.extras_ = {ratio, rotation};
+  else if (name == "anisotropy") f.extras_ = {{"surface_anisotropy_ratio", Range::free, {0.5, 1.0, 1.5}}};
   else throw std::invalid_argument("unknown grading '" + name + "' (" + names_text() + ")");
   return f;
 }
@@ -60,6 +61,7 @@ GradedMaterial GradingFamily::material(const OrthotropicMaterial& bulk, const st
   if (name_ == "linear") return linear_grading(bulk, x[0]);
   if (name_ == "rotation") return GradedMaterial::rotated(GradedMaterial::homogeneous(bulk), x[0]);
   if (name_ == "linear-rotation") return GradedMaterial::rotated(linear_grading(bulk, x[0]), x[1]);
+  if (name_ == "anisotropy") return GradedMaterial::graded_anisotropy(bulk, x[0]);
   return GradedMaterial::surface_layer(bulk, x[0], x[1], name_ == "surface-shear" ? x[2] : 1.0);
 }
 

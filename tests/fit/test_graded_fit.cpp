@@ -40,7 +40,7 @@ TEST(GradingFamily, SearchCoordinatesRoundTripAndStayInRange) {
   for (const GradingCatalogEntry& e : grading_catalog)
     EXPECT_EQ(GradingFamily::named(std::string(e.name)).n_extra(), e.n_extra) << e.name;
   EXPECT_EQ(grading_catalog_entry("base"), nullptr);
-  EXPECT_EQ(grading_names_joined("|"), "surface|surface-shear|power|linear|rotation|linear-rotation");
+  EXPECT_EQ(grading_names_joined("|"), "surface|surface-shear|power|linear|rotation|linear-rotation|anisotropy");
   // A search that drives r to 1 in floating point has reached the linear
   // family's limit, the homogeneous layer (it threw, as a power law of d0 = inf).
   const GradingFamily linear = GradingFamily::named("linear");
@@ -290,5 +290,24 @@ TEST(GradedFit, AxisStartsTurnTheBulkAndKeepTheLowestSearch) {
   for (std::size_t a = 0; a < truth.size(); ++a)
     EXPECT_LT(std::abs(g.parameters[a] - truth[a]), 3.5 * g.errors[a]) << g.parameter_names[a];
   EXPECT_THROW(GradedFit(linear, {}, 0), std::invalid_argument);
+}
+
+// A layer whose anisotropy vanishes at the surface (q = 0: E2/E1 0.60 at the
+// base, 1 at the surface; noise a third of the usual) is recovered by the
+// 'anisotropy' family within 3.5 stated sigma, and the homogeneous layer
+// lies more than 3 stated errors away (chi2 rises by more than 9 times the
+// rise of one error from the graded optimum to the homogeneous fit).
+// Measured (seed 14): q = -0.06 +- 0.12; the rise 192.4, one error's 15.5.
+TEST(GradedFit, RecoversAnAnisotropyVanishingAtTheSurface) {
+  const OrthotropicMaterial bulk{0.3, 0.6, 0.3, 20};
+  SyntheticLayer layer(GradedMaterial::graded_anisotropy(bulk, 0.0), 0.05, 14);
+  const GradedFitResult g = fit_family(layer, "anisotropy");
+  const std::vector<double> truth{0.3, 0.6, 0.3, 20, 0.0};
+  ASSERT_EQ(g.parameter_names[4], "surface_anisotropy_ratio");
+  for (std::size_t a = 0; a < truth.size(); ++a)
+    EXPECT_LT(std::abs(g.parameters[a] - truth[a]), 3.5 * g.errors[a]) << g.parameter_names[a];
+  std::printf("[ figures  ] chi2 rise to the homogeneous layer %.1f, one error's rise %.2f\n",
+              layer.homogeneous.chi2 - g.chi2, g.profile_threshold[4]);
+  EXPECT_GT(layer.homogeneous.chi2 - g.chi2, 9 * g.profile_threshold[4]);
 }
 #endif

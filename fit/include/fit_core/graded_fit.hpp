@@ -22,6 +22,7 @@ public:
   //   linear:         surface_ratio r         (power_law, exponent 1: moduli r + (1 - r) depth)
   //   rotation:       surface_rotation_deg    (rotated homogeneous: tau + rotation * n/h)
   //   linear-rotation: surface_ratio, surface_rotation_deg (rotated linear: r and tau decoupled)
+  //   anisotropy:     surface_anisotropy_ratio (graded_anisotropy: ln(E1/E2) times 1 + (q - 1) n/h)
   // The names are grading_catalog's.  Throws std::invalid_argument for another name.
   static GradingFamily named(const std::string& name);
   static std::vector<std::string> names();

@@ -337,3 +337,39 @@ TEST(GradedMaterial, RotatedTurnsTheAxisAndKeepsTheModuli) {
   EXPECT_FALSE(GradedMaterial::rotated(GradedMaterial::homogeneous(bulk), 1e-3).is_homogeneous());
   EXPECT_THROW(GradedMaterial::rotated(power, std::nan("")), std::invalid_argument);
 }
+
+// A graded anisotropy scales ln(E1/E2) by 1 + (q - 1) n and keeps sqrt(E1 E2),
+// G, tau and nu12 nu21 (the invariants of the swap of E1 and E2): the bulk at
+// the base, q times its anisotropy at the surface; the twin bulk (E1, E2
+// swapped, tau + 90: OrthotropicMaterial::canonical) is the same layer at
+// every height, up to the unit of the moduli; q = 1 is the homogeneous layer.
+TEST(GradedMaterial, GradedAnisotropyScalesLnE1OverE2AndIsTwinInvariant) {
+  const OrthotropicMaterial bulk{0.3, 1.6, 0.4, 20.0};  // E2 > E1: its canonical twin has E2/E1 = 1/1.6
+  const OrthotropicMaterial twin = bulk.canonical();
+  ASSERT_NEAR(twin.E2_over_E1, 1 / 1.6, 1e-12);
+  const double q = 0.3, a0 = std::log(1 / 1.6);
+  const GradedMaterial layer = GradedMaterial::graded_anisotropy(bulk, q), twin_layer = GradedMaterial::graded_anisotropy(twin, q);
+  const DepthModuli base = layer.at(0);
+  EXPECT_NEAR(base.E1, 1, 1e-12);
+  EXPECT_NEAR(base.E2, 1.6, 1e-12);
+  EXPECT_NEAR(base.nu21, 0.4, 1e-12);
+  for (double n : {0.0, 0.3, 0.7, 1.0}) {
+    const DepthModuli a = layer.at(n), b = twin_layer.at(n);
+    EXPECT_NEAR(std::log(a.E1 / a.E2), a0 * (1 + (q - 1) * n), 1e-12) << n;
+    EXPECT_NEAR(a.E1 * a.E2, 1.6, 1e-12) << n;
+    EXPECT_EQ(a.G, base.G);
+    EXPECT_EQ(a.tau_deg, 20.0);
+    EXPECT_NEAR(a.nu21 * a.nu21 * a.E1 / a.E2, 0.4 * 0.4 / 1.6, 1e-12) << n;  // nu12 nu21
+    // The twin, in units of the bulk's E2: the same moduli on swapped axes.
+    EXPECT_NEAR(b.E1 * 1.6, a.E2, 1e-12) << n;
+    EXPECT_NEAR(b.E2 * 1.6, a.E1, 1e-12) << n;
+    EXPECT_NEAR(b.G * 1.6, a.G, 1e-12) << n;
+    EXPECT_NEAR(b.nu21, a.nu21 * a.E1 / a.E2, 1e-12) << n;  // the twin's nu21 is nu12
+    EXPECT_NEAR(std::remainder(b.tau_deg - a.tau_deg - 90, 180.0), 0, 1e-12) << n;
+  }
+  EXPECT_NO_THROW(layer.validate());
+  EXPECT_NEAR(std::log(GradedMaterial::graded_anisotropy(bulk, -1).at(1).E1 / GradedMaterial::graded_anisotropy(bulk, -1).at(1).E2),
+              -a0, 1e-12);  // q = -1: the surface's stiff axis turned by 90 deg
+  EXPECT_TRUE(GradedMaterial::graded_anisotropy(bulk, 1).is_homogeneous());
+  EXPECT_THROW(GradedMaterial::graded_anisotropy(bulk, std::nan("")), std::invalid_argument);
+}
