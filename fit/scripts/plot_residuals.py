@@ -61,8 +61,9 @@ def main(argv):
         p = fit["moduli_profile"]
         twin.plot(p["n_over_h"], p["E1"], "r-", label="fitted E1(n) / E1(0)")
         twin.set_ylabel("E1(n) / E1(0)", color="r")
-        ax.legend(loc="lower left", fontsize=8)
-        twin.legend(loc="lower center", fontsize=8)
+        # One legend for both axes: two side by side overlapped.
+        handles = ax.get_legend_handles_labels()[0] + twin.get_legend_handles_labels()[0]
+        ax.legend(handles, [h.get_label() for h in handles], loc="lower left", fontsize=8)
     fig.suptitle(header.get("grading", ""), fontsize=8)
     save(fig, out)
     return 0
