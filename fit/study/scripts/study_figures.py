@@ -288,8 +288,9 @@ def figure_graded(sources, figdir):
                                 color=line.get_color(), alpha=0.2, lw=0, label=f"{label}, profile interval")
     axes[0].set_ylabel("chi2 / dof")
     axes[0].axhline(1, color="0.6", ls=":")
-    units = {"surface_ratio": " r (surface / base moduli)", "surface_rotation_deg": " (surface - base axis)"}
-    homogeneous_value = {"surface_ratio": 1, "surface_rotation_deg": 0}
+    units = {"surface_ratio": " r (surface / base moduli)", "surface_rotation_deg": " (surface - base axis)",
+             "surface_anisotropy_ratio": " (surface / base ln(E1/E2))"}
+    homogeneous_value = {"surface_ratio": 1, "surface_rotation_deg": 0, "surface_anisotropy_ratio": 1}
     for ax, e in zip(axes[1:], extras):
         ax.set_ylabel(e + units.get(e, ""))
         if e in homogeneous_value:
