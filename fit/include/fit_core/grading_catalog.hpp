@@ -13,17 +13,16 @@ namespace granular {
 struct GradingCatalogEntry {
   std::string_view name;
   std::size_t n_extra;  // parameters beside the bulk's four
-  std::string_view extras;  // their names, for help texts
 };
 
 inline constexpr std::array<GradingCatalogEntry, 7> grading_catalog{{
-    {"surface", 2, "delta, stiffness"},
-    {"surface-shear", 3, "delta, stiffness, shear"},
-    {"power", 2, "exponent, d0"},
-    {"linear", 1, "surface_ratio"},
-    {"rotation", 1, "surface_rotation_deg"},
-    {"linear-rotation", 2, "surface_ratio, surface_rotation_deg"},
-    {"anisotropy", 1, "surface_anisotropy_ratio"},
+    {"surface", 2},
+    {"surface-shear", 3},
+    {"power", 2},
+    {"linear", 1},
+    {"rotation", 1},
+    {"linear-rotation", 2},
+    {"anisotropy", 1},
 }};
 
 // The entry of `name`; nullptr for a name not in the catalog.
