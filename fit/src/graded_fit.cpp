@@ -154,6 +154,26 @@ GradedMaterial GradedFit::material(const std::vector<double>& p) const {
 
 
 namespace {
+// The FE work and time a fit spends from its construction on, stamped into
+// the result (whatever searches it made).
+class WorkMeter {
+public:
+  explicit WorkMeter(const ProfileMisfit& misfit)
+      : misfit_(misfit), start_(std::chrono::steady_clock::now()), evaluations_(misfit.evaluations()),
+        model_seconds_(misfit.model_seconds()) {}
+  void stamp(GradedFitResult& r) const {
+    r.evaluations = misfit_.evaluations() - evaluations_;
+    r.model_seconds = misfit_.model_seconds() - model_seconds_;
+    r.seconds = seconds_since(start_);
+  }
+
+private:
+  const ProfileMisfit& misfit_;
+  std::chrono::steady_clock::time_point start_;
+  std::size_t evaluations_;
+  double model_seconds_;
+};
+
 // The bulk with its stiff axis turned by `degrees`, tau kept in (-90, 90]
 // (the material has period 180 deg in tau).
 OrthotropicMaterial turned(const OrthotropicMaterial& bulk, double degrees) {
@@ -164,10 +184,12 @@ OrthotropicMaterial turned(const OrthotropicMaterial& bulk, double degrees) {
 }
 }  // namespace
 
+void GradedFit::say(const std::string& line) const {
+  if (options_.progress) options_.progress("graded (" + family_.name() + "): " + line);
+}
+
 GradedFitResult GradedFit::fit(ProfileMisfit& misfit, const OrthotropicMaterial& homogeneous) const {
-  const auto start = std::chrono::steady_clock::now();
-  const std::size_t evaluations_before = misfit.evaluations();
-  const double model_seconds_before = misfit.model_seconds();
+  const WorkMeter meter(misfit);
   const OrthotropicMaterial canonical = homogeneous.canonical();
   const auto grid = family_.start_grid();
   GradedFitResult best;
@@ -185,13 +207,12 @@ GradedFitResult GradedFit::fit(ProfileMisfit& misfit, const OrthotropicMaterial&
       }
     }
     if (!(r.start_chi2 < failed_chi2)) {
-      if (options_.progress) options_.progress("graded (" + family_.name() + "): the model failed at every start of axis start " + std::to_string(k + 1));
+      say("the model failed at every start of axis start " + std::to_string(k + 1));
       continue;
     }
     start_tau.push_back(bulk.tau_deg);
-    if (options_.progress)
-      options_.progress("graded (" + family_.name() + "): start chi2 = " + format_double(r.start_chi2) + " (bulk tau " +
-                        format_double(start_tau.back()) + " deg, best of " + std::to_string(grid.size()) + " gradings)");
+    say("start chi2 = " + format_double(r.start_chi2) + " (bulk tau " + format_double(start_tau.back()) + " deg, best of " +
+        std::to_string(grid.size()) + " gradings)");
     r = search(misfit, bulk, r);
     start_chi2.push_back(r.chi2);
     if (start_chi2.size() == 1 || r.chi2 < best.chi2) best = r;
@@ -200,25 +221,19 @@ GradedFitResult GradedFit::fit(ProfileMisfit& misfit, const OrthotropicMaterial&
   best = describe(misfit, best);
   best.axis_start_tau = start_tau;
   best.axis_start_chi2 = start_chi2;
-  best.evaluations = misfit.evaluations() - evaluations_before;
-  best.model_seconds = misfit.model_seconds() - model_seconds_before;
-  best.seconds = seconds_since(start);
+  meter.stamp(best);
   return best;
 }
 
 GradedFitResult GradedFit::fit_from(ProfileMisfit& misfit, const std::vector<double>& p) const {
   if (p.size() != 4 + family_.n_extra()) throw std::invalid_argument("graded fit: wrong number of parameters");
-  const auto start = std::chrono::steady_clock::now();
-  const std::size_t evaluations_before = misfit.evaluations();
-  const double model_seconds_before = misfit.model_seconds();
+  const WorkMeter meter(misfit);
   GradedFitResult r;
   r.start_extras.assign(p.begin() + 4, p.end());
   r.start_chi2 = safe_chi2(misfit, material(p));
   if (!(r.start_chi2 < failed_chi2)) throw std::runtime_error("graded fit: the model failed at the start point");
   r = describe(misfit, search(misfit, material_of({{p[0], p[1], p[2], p[3]}}).canonical(), r));
-  r.evaluations = misfit.evaluations() - evaluations_before;
-  r.model_seconds = misfit.model_seconds() - model_seconds_before;
-  r.seconds = seconds_since(start);
+  meter.stamp(r);
   return r;
 }
 
@@ -252,16 +267,15 @@ GradedFitResult GradedFit::search(ProfileMisfit& misfit, const OrthotropicMateri
   y = levenberg_marquardt(residuals, y, 1e-6, budget, [&] { return misfit.evaluations(); });
 
   // The optimum in the reported parameters, bulk canonical (a twin bulk is the
-  // same layer: every family scales all moduli of a sheet together).
+  // same layer: every family acts alike on a material and its twin).
   r.parameters.assign(n_parameters, 0.0);
   const Parameters bulk_p = parameters_of(material_at({{y[0], y[1], y[2], y[3]}}).canonical());
   for (int a = 0; a < 4; ++a) r.parameters[std::size_t(a)] = bulk_p[std::size_t(a)];
   for (std::size_t i = 0; i < n_extra; ++i) r.parameters[4 + i] = family_.from_search(i, y[long(4 + i)]);
   const GradedMaterial optimum = material(r.parameters);
   r.chi2 = misfit.chi2(optimum);
-  if (options_.progress)
-    options_.progress("graded (" + family_.name() + "): optimum chi2 = " + format_double(r.chi2) + " at " +
-                      optimum.describe() + ", " + std::to_string(misfit.evaluations() - evaluations_before) + " evaluations");
+  say("optimum chi2 = " + format_double(r.chi2) + " at " + optimum.describe() + ", " +
+      std::to_string(misfit.evaluations() - evaluations_before) + " evaluations");
   return r;
 }
 
@@ -418,14 +432,14 @@ ExtraProfile GradedFit::profile(ProfileMisfit& misfit, const GradedFitResult& op
   out.high = high.value_or(out.values.back());
   out.evaluations = misfit.evaluations() - evaluations_before;
   if (options_.progress) {
-    std::string line = "graded (" + family_.name() + "): profile of " + out.parameter + ": [" + format_double(out.low) +
+    std::string line = "profile of " + out.parameter + ": [" + format_double(out.low) +
                        (out.low_open ? " or below" : "") + ", " + format_double(out.high) + (out.high_open ? " or above" : "") +
                        "] where chi2 rises by " + format_double(out.threshold) + ", " + std::to_string(out.values.size()) +
                        " points, " + std::to_string(out.evaluations) + " evaluations";
     if (out.chi2_min < chi2_hat)
       line += "; the profile found chi2 " + format_double(chi2_hat - out.chi2_min) + " below the optimum at " +
               out.parameter + " = " + format_double(out.values[m]);
-    options_.progress(line);
+    say(line);
   }
   return out;
 }

@@ -130,6 +130,7 @@ private:
   GradedFitResult search(ProfileMisfit& misfit, const OrthotropicMaterial& bulk, GradedFitResult r) const;
   // The covariance, errors, names and chi2/dof of the optimum r.parameters.
   GradedFitResult describe(ProfileMisfit& misfit, GradedFitResult r) const;
+  void say(const std::string& line) const;  // a progress line, when asked for
   GradingFamily family_;
   FitOptions options_;
   int axis_starts_ = 1;
