@@ -2,6 +2,7 @@
 // dry run shows what is done, what remains, and estimates it from records.
 #include "granular_study/cost_model.hpp"
 #include "granular_study/folder_lock.hpp"
+#include "granular_study/stage_commands.hpp"
 #include "granular_study/study_folder.hpp"
 #include "granular_study/study_runner.hpp"
 #include "study_test_support.hpp"
@@ -154,6 +155,44 @@ TEST(StudyFolder, DryRunShowsStatesCommandsAndAnEstimateFromRecords) {
       << text;
   EXPECT_NE(text.find("0 of " + std::to_string(plan.stages.size()) + " stages done"), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(p.output_folder + "/study.prm")) << "a dry run writes nothing";
+}
+
+// A done analysis asks its ensemble for nothing: on a fresh clone (snapshots
+// are not shipped) a grown ensemble would otherwise prepare its first packings
+// again for the snapshots of modes that are already computed.
+TEST(StudyFolder, AnEnsembleSavesOnlyWhatItsUnfinishedAnalysesRead) {
+  const TinyStudy study(4);
+  const auto& [dir, p, plan, f] = study;
+  const std::size_t i10 = plan.ensemble_of("GG", 10);
+  const Tools tools{"/bin/dem-layer", "/bin/orthofit"};
+  const auto ensemble_command = [&] {
+    const Invocation inv = invocation_of(i10, plan, p, tools, f);
+    std::string words;
+    for (const auto& w : inv.argv) words += " " + w;
+    return words;
+  };
+  EXPECT_NE(ensemble_command().find(" --save-micro --save-snapshots --snapshot-count 1"), std::string::npos);
+  const auto analysis_of = [&](StageKind kind) -> const Stage& {
+    for (std::size_t i : stages_of(plan, kind))
+      if (plan.stages[i].inputs.at(0) == i10) return plan.stages[i];
+    throw std::runtime_error("no analysis of the ensemble");
+  };
+  const Stage& modes = analysis_of(StageKind::modes);
+  fs::create_directories(f.path(modes));
+  write_file(f.path(modes) + "/modes_summary.csv", "alpha\n");
+  f.mark_done(modes);
+  std::string words = ensemble_command();
+  EXPECT_EQ(words.find("--save-snapshots"), std::string::npos) << words;
+  EXPECT_NE(words.find(" --save-micro"), std::string::npos) << words;
+  const Stage& micro = analysis_of(StageKind::micro);
+  fs::create_directories(f.path(micro));
+  write_file(f.path(micro) + "/micro_summary.csv", "alpha\n");
+  f.mark_done(micro);
+  words = ensemble_command();
+  EXPECT_EQ(words.find("--save-"), std::string::npos) << words;
+  // The other ensemble's analyses are not done: it still saves both.
+  const Invocation e0 = invocation_of(plan.ensemble_of("GG", 0), plan, p, tools, f);
+  EXPECT_NE(std::find(e0.argv.begin(), e0.argv.end(), "--save-snapshots"), e0.argv.end());
 }
 
 TEST(StudyFolder, OnePackingThatWaitedDoesNotScaleTheEstimates) {

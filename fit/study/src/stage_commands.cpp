@@ -49,21 +49,40 @@ bool modes_of(const StudyParameters& p, const std::string& preparation) {
                         p.modes_preparations.end();
 }
 
-// dem-layer ensemble for stage e, with the files the micro and modes stages
-// read: a micro sample of every static packing (with the micro stage's
-// options), the snapshots of the first realizations for the modes.
+// What the micro and modes stages of an ensemble still need from its
+// packings: the files are large (snapshots are not shipped), and making them
+// again prepares the packings again, so a done analysis asks for nothing.
+struct AnalysisNeeds {
+  bool micro = false;
+  bool snapshots = false;
+};
+
+AnalysisNeeds needs_of(std::size_t ensemble, const StudyPlan& plan, const StudyParameters& p,
+                       const StudyFolder& folder) {
+  const auto pending = [&](StageKind kind) {
+    return std::any_of(plan.stages.begin(), plan.stages.end(), [&](const Stage& a) {
+      return a.kind == kind && !a.inputs.empty() && a.inputs[0] == ensemble && !folder.done(a);
+    });
+  };
+  const Stage& e = plan.stages[ensemble];
+  return {p.micro && pending(StageKind::micro), modes_of(p, e.preparation) && pending(StageKind::modes)};
+}
+
+// dem-layer ensemble for stage e, with the files its analyses read: a micro
+// sample of every static packing (with the micro stage's options), the
+// snapshots of the first realizations for the modes.
 std::vector<std::string> ensemble_argv(const Stage& e, const StudyParameters& p, const Tools& tools,
-                                       const std::string& dir) {
+                                       const std::string& dir, AnalysisNeeds needs) {
   std::vector<std::string> argv = launched(p, tools.dem_layer);
   append_from(argv, e.key_args, 1);
   append_from(argv, e.extent_args, 0);
   argv.insert(argv.end(), {"--threads", std::to_string(p.threads), "--out", dir});
-  if (p.micro) {
+  if (needs.micro) {
     argv.push_back("--save-micro");
     // One word with '=': the value starts with "--".
     if (!p.micro_options.empty()) argv.push_back("--micro-options=" + p.micro_options);
   }
-  if (modes_of(p, e.preparation))
+  if (needs.snapshots)
     argv.insert(argv.end(), {"--save-snapshots", "--snapshot-count", std::to_string(p.modes_snapshots)});
   return argv;
 }
@@ -95,7 +114,7 @@ Invocation invocation_of(std::size_t i, const StudyPlan& plan, const StudyParame
       inv.argv.push_back(dir + "/scan.csv");
       break;
     case StageKind::ensemble:
-      inv.argv = ensemble_argv(s, p, tools, dir);
+      inv.argv = ensemble_argv(s, p, tools, dir, needs_of(i, plan, p, folder));
       if (!p.ensembles) {
         inv.state = Invocation::State::waiting;
         inv.note = "ensembles are disabled in the parameters";
@@ -111,7 +130,7 @@ Invocation invocation_of(std::size_t i, const StudyPlan& plan, const StudyParame
         const std::vector<std::string> files = folder.analysis_inputs(s, e, p.modes_snapshots);
         inv.missing_inputs = StudyFolder::missing_inputs(files);
         if (inv.missing_inputs > 0) {
-          inv.before = ensemble_argv(e, p, tools, folder.path(e));
+          inv.before = ensemble_argv(e, p, tools, folder.path(e), needs_of(s.inputs.at(0), plan, p, folder));
           inv.note = "first prepares " + std::to_string(inv.missing_inputs) + " packing(s) of " + e.folder +
                      " again for their " + (s.kind == StageKind::micro ? "micro samples" : "snapshots");
         }
