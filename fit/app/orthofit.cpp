@@ -356,8 +356,9 @@ int main(int argc, char** argv) {
                s.model);
     cli.option("grading", "--model graded: surface (delta, stiffness), surface-shear (delta, stiffness, shear), "
                "power (exponent, d0), linear (surface_ratio), rotation (surface_rotation_deg: the axis turning "
-               "linearly with height), linear-rotation (surface_ratio, surface_rotation_deg) or anisotropy "
-               "(surface_anisotropy_ratio: ln(E1/E2) scaling linearly with height)", s.grading);
+               "linearly with height), linear-rotation (surface_ratio, surface_rotation_deg), anisotropy "
+               "(surface_anisotropy_ratio: ln(E1/E2) scaling linearly with height) or linear-anisotropy "
+               "(surface_ratio, surface_anisotropy_ratio)", s.grading);
     cli.flag("profile",
              "--model graded: also profile chi2 along each grading parameter (the others refitted at each value) for "
              "its interval, where chi2 rises by one stated error's worth; about as many FE solves again",

@@ -22,13 +22,15 @@ GradingFamily GradingFamily::named(const std::string& name) {
   const Extra delta{"delta", Range::unit, {0.05, 0.1, 0.2}}, stiffness{"stiffness", Range::positive, {0.3, 0.7}};
   const Extra ratio{"surface_ratio", Range::ratio, {0.3, 0.6, 0.9}};
   const Extra rotation{"surface_rotation_deg", Range::angle, {-20, 0, 20}};
+  const Extra anisotropy{"surface_anisotropy_ratio", Range::free, {0.5, 1.0, 1.5}};
   if (name == "surface") f.extras_ = {delta, stiffness};
   else if (name == "surface-shear") f.extras_ = {delta, stiffness, {"shear", Range::positive, {0.5, 1.5}}};
   else if (name == "power") f.extras_ = {{"exponent", Range::free, {0.25, 1.0}}, {"d0", Range::positive, {0.05, 0.3}}};
   else if (name == "linear") f.extras_ = {ratio};
   else if (name == "rotation") f.extras_ = {rotation};
   else if (name == "linear-rotation") f.extras_ = {ratio, rotation};
-  else if (name == "anisotropy") f.extras_ = {{"surface_anisotropy_ratio", Range::free, {0.5, 1.0, 1.5}}};
+  else if (name == "anisotropy") f.extras_ = {anisotropy};
+  else if (name == "linear-anisotropy") f.extras_ = {ratio, anisotropy};
   else throw std::invalid_argument("unknown grading '" + name + "' (" + names_text() + ")");
   return f;
 }
@@ -61,7 +63,8 @@ GradedMaterial GradingFamily::material(const OrthotropicMaterial& bulk, const st
   if (name_ == "linear") return linear_grading(bulk, x[0]);
   if (name_ == "rotation") return GradedMaterial::rotated(GradedMaterial::homogeneous(bulk), x[0]);
   if (name_ == "linear-rotation") return GradedMaterial::rotated(linear_grading(bulk, x[0]), x[1]);
-  if (name_ == "anisotropy") return GradedMaterial::graded_anisotropy(bulk, x[0]);
+  if (name_ == "anisotropy") return GradedMaterial::graded_anisotropy(GradedMaterial::homogeneous(bulk), x[0]);
+  if (name_ == "linear-anisotropy") return GradedMaterial::graded_anisotropy(linear_grading(bulk, x[0]), x[1]);
   return GradedMaterial::surface_layer(bulk, x[0], x[1], name_ == "surface-shear" ? x[2] : 1.0);
 }
 

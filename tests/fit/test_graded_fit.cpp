@@ -40,7 +40,7 @@ TEST(GradingFamily, SearchCoordinatesRoundTripAndStayInRange) {
   for (const GradingCatalogEntry& e : grading_catalog)
     EXPECT_EQ(GradingFamily::named(std::string(e.name)).n_extra(), e.n_extra) << e.name;
   EXPECT_EQ(grading_catalog_entry("base"), nullptr);
-  EXPECT_EQ(grading_names_joined("|"), "surface|surface-shear|power|linear|rotation|linear-rotation|anisotropy");
+  EXPECT_EQ(grading_names_joined("|"), "surface|surface-shear|power|linear|rotation|linear-rotation|anisotropy|linear-anisotropy");
   // A search that drives r to 1 in floating point has reached the linear
   // family's limit, the homogeneous layer (it threw, as a power law of d0 = inf).
   const GradingFamily linear = GradingFamily::named("linear");
@@ -300,7 +300,7 @@ TEST(GradedFit, AxisStartsTurnTheBulkAndKeepTheLowestSearch) {
 // Measured (seed 14): q = -0.06 +- 0.12; the rise 192.4, one error's 15.5.
 TEST(GradedFit, RecoversAnAnisotropyVanishingAtTheSurface) {
   const OrthotropicMaterial bulk{0.3, 0.6, 0.3, 20};
-  SyntheticLayer layer(GradedMaterial::graded_anisotropy(bulk, 0.0), 0.05, 14);
+  SyntheticLayer layer(GradedMaterial::graded_anisotropy(GradedMaterial::homogeneous(bulk), 0.0), 0.05, 14);
   const GradedFitResult g = fit_family(layer, "anisotropy");
   const std::vector<double> truth{0.3, 0.6, 0.3, 20, 0.0};
   ASSERT_EQ(g.parameter_names[4], "surface_anisotropy_ratio");
@@ -309,5 +309,24 @@ TEST(GradedFit, RecoversAnAnisotropyVanishingAtTheSurface) {
   std::printf("[ figures  ] chi2 rise to the homogeneous layer %.1f, one error's rise %.2f\n",
               layer.homogeneous.chi2 - g.chi2, g.profile_threshold[4]);
   EXPECT_GT(layer.homogeneous.chi2 - g.chi2, 9 * g.profile_threshold[4]);
+}
+
+// A layer both soft at the surface (linear, r = 0.5) and isotropic there
+// (q = 0), noise a third of the usual: 'linear-anisotropy' recovers the six
+// parameters within 3.5 stated sigma, and, holding 'linear' (q = 1) and
+// 'anisotropy' (r = 1), reaches a chi2 at or below both of theirs.
+// Measured (seed 15): r 0.535 +- 0.075, q 0.02 +- 0.15; chi2 941.4 against
+// 1142.0 (linear), 1234.3 (anisotropy), 1306.3 (homogeneous).
+TEST(GradedFit, TheSofteningAndTheAnisotropyGradedTogetherAreToldApart) {
+  const OrthotropicMaterial bulk{0.3, 0.6, 0.3, 20};
+  const GradingFamily both = GradingFamily::named("linear-anisotropy");
+  SyntheticLayer layer(both.material(bulk, {0.5, 0.0}), 0.05, 15);
+  const GradedFitResult g = fit_family(layer, "linear-anisotropy");
+  const std::vector<double> truth{0.3, 0.6, 0.3, 20, 0.5, 0.0};
+  ASSERT_EQ(g.parameter_names[4], "surface_ratio");
+  ASSERT_EQ(g.parameter_names[5], "surface_anisotropy_ratio");
+  for (std::size_t a = 0; a < truth.size(); ++a)
+    EXPECT_LT(std::abs(g.parameters[a] - truth[a]), 3.5 * g.errors[a]) << g.parameter_names[a];
+  for (const char* one : {"linear", "anisotropy"}) EXPECT_LE(g.chi2, fit_family(layer, one).chi2 * (1 + 1e-6)) << one;
 }
 #endif

@@ -84,22 +84,23 @@ GradedMaterial GradedMaterial::power_law(const OrthotropicMaterial& bulk, double
                             bulk.describe());
 }
 
-GradedMaterial GradedMaterial::graded_anisotropy(const OrthotropicMaterial& bulk, double surface_anisotropy_ratio) {
+GradedMaterial GradedMaterial::graded_anisotropy(const GradedMaterial& base, double surface_anisotropy_ratio) {
   if (!std::isfinite(surface_anisotropy_ratio)) throw std::invalid_argument("graded anisotropy: the ratio must be finite");
-  if (surface_anisotropy_ratio == 1) return homogeneous(bulk);
-  const DepthModuli b = DepthModuli::of(bulk);
-  // a = ln(E1/E2) times 1 + (q - 1) n; sqrt(E1 E2), G and sqrt(nu12 nu21) kept:
-  // the twin bulk (E1, E2 swapped, tau + 90) gives the same layer.
-  const double a0 = std::log(b.E1 / b.E2), mean = std::sqrt(b.E1 * b.E2), q = surface_anisotropy_ratio;
-  auto at = [b, a0, mean, q](double n) {
-    const double a = a0 * (1 + (q - 1) * n);
-    DepthModuli m = b;
+  if (surface_anisotropy_ratio == 1) return base;
+  // At each height a = ln(E1/E2) times 1 + (q - 1) n; sqrt(E1 E2), G and
+  // sqrt(nu12 nu21) kept: the twin (E1, E2 swapped, tau + 90) of every height
+  // gives the same layer, and a base whose moduli scale together keeps its scale.
+  auto at = [moduli = base.moduli_, q = surface_anisotropy_ratio](double n) {
+    DepthModuli m = moduli(n);
+    const double a0 = std::log(m.E1 / m.E2), a = a0 * (1 + (q - 1) * n), mean = std::sqrt(m.E1 * m.E2);
     m.E1 = mean * std::exp(a / 2);
     m.E2 = mean * std::exp(-a / 2);
-    m.nu21 = b.nu21 * std::exp((a0 - a) / 2);
+    m.nu21 *= std::exp((a0 - a) / 2);
     return m;
   };
-  return GradedMaterial(at, {}, "anisotropy ln(E1/E2) times " + format_double(q) + " at the surface on " + bulk.describe());
+  return GradedMaterial(at, base.interfaces_,
+                        "anisotropy ln(E1/E2) times " + format_double(surface_anisotropy_ratio) + " at the surface, " +
+                            base.describe());
 }
 
 GradedMaterial GradedMaterial::rotated(const GradedMaterial& base, double surface_rotation_deg) {

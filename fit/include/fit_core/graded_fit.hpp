@@ -23,6 +23,8 @@ public:
   //   rotation:       surface_rotation_deg    (rotated homogeneous: tau + rotation * n/h)
   //   linear-rotation: surface_ratio, surface_rotation_deg (rotated linear: r and tau decoupled)
   //   anisotropy:     surface_anisotropy_ratio (graded_anisotropy: ln(E1/E2) times 1 + (q - 1) n/h)
+  //   linear-anisotropy: surface_ratio, surface_anisotropy_ratio (graded_anisotropy of the linear:
+  //                   the stiffness and the anisotropy graded apart)
   // The names are grading_catalog's.  Throws std::invalid_argument for another name.
   static GradingFamily named(const std::string& name);
   static std::vector<std::string> names();

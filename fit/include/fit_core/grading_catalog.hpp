@@ -15,7 +15,7 @@ struct GradingCatalogEntry {
   std::size_t n_extra;  // parameters beside the bulk's four
 };
 
-inline constexpr std::array<GradingCatalogEntry, 7> grading_catalog{{
+inline constexpr std::array<GradingCatalogEntry, 8> grading_catalog{{
     {"surface", 2},
     {"surface-shear", 3},
     {"power", 2},
@@ -23,6 +23,7 @@ inline constexpr std::array<GradingCatalogEntry, 7> grading_catalog{{
     {"rotation", 1},
     {"linear-rotation", 2},
     {"anisotropy", 1},
+    {"linear-anisotropy", 2},
 }};
 
 // The entry of `name`; nullptr for a name not in the catalog.

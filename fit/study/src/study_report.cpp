@@ -163,10 +163,15 @@ std::string grading_description(const std::string& grading) {
   if (grading == "linear-rotation")
     return "The layer's " + linear + ", and " + rotation + ": the softening and the turning of the axis, which the "
            "linear grading alone may confuse through its correlation with tau, are fitted together.";
+  const std::string anisotropy = "anisotropy ln(E1/E2) scales linearly with the height, from the bulk's at the base "
+                                 "to surface_anisotropy_ratio times it at the surface (1: the homogeneous layer; 0: an "
+                                 "isotropic surface)";
   if (grading == "anisotropy")
-    return "The layer's anisotropy ln(E1/E2) scales linearly with the height, from the bulk's at the base to "
-           "surface_anisotropy_ratio times it at the surface (1: the homogeneous layer; 0: an isotropic surface), "
-           "with sqrt(E1 E2), G, tau and sqrt(nu12 nu21) the same at every height.";
+    return "The layer's " + anisotropy + ", with sqrt(E1 E2), G, tau and sqrt(nu12 nu21) the same at every height.";
+  if (grading == "linear-anisotropy")
+    return "The layer's " + linear + ", and its " + anisotropy + ", with G/sqrt(E1 E2), tau and sqrt(nu12 nu21) the "
+           "same at every height: the softening and the anisotropy's grading, which differ at low tilt, are fitted "
+           "together.";
   return "The layer's moduli vary with the height by the grading '" + grading + "' (fit/README.md, \"Graded fit\").";
 }
 

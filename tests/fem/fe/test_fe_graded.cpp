@@ -348,7 +348,7 @@ TEST(GradedMaterial, GradedAnisotropyScalesLnE1OverE2AndIsTwinInvariant) {
   const OrthotropicMaterial twin = bulk.canonical();
   ASSERT_NEAR(twin.E2_over_E1, 1 / 1.6, 1e-12);
   const double q = 0.3, a0 = std::log(1 / 1.6);
-  const GradedMaterial layer = GradedMaterial::graded_anisotropy(bulk, q), twin_layer = GradedMaterial::graded_anisotropy(twin, q);
+  const GradedMaterial layer = GradedMaterial::graded_anisotropy(GradedMaterial::homogeneous(bulk), q), twin_layer = GradedMaterial::graded_anisotropy(GradedMaterial::homogeneous(twin), q);
   const DepthModuli base = layer.at(0);
   EXPECT_NEAR(base.E1, 1, 1e-12);
   EXPECT_NEAR(base.E2, 1.6, 1e-12);
@@ -368,8 +368,41 @@ TEST(GradedMaterial, GradedAnisotropyScalesLnE1OverE2AndIsTwinInvariant) {
     EXPECT_NEAR(std::remainder(b.tau_deg - a.tau_deg - 90, 180.0), 0, 1e-12) << n;
   }
   EXPECT_NO_THROW(layer.validate());
-  EXPECT_NEAR(std::log(GradedMaterial::graded_anisotropy(bulk, -1).at(1).E1 / GradedMaterial::graded_anisotropy(bulk, -1).at(1).E2),
+  EXPECT_NEAR(std::log(GradedMaterial::graded_anisotropy(GradedMaterial::homogeneous(bulk), -1).at(1).E1 / GradedMaterial::graded_anisotropy(GradedMaterial::homogeneous(bulk), -1).at(1).E2),
               -a0, 1e-12);  // q = -1: the surface's stiff axis turned by 90 deg
-  EXPECT_TRUE(GradedMaterial::graded_anisotropy(bulk, 1).is_homogeneous());
-  EXPECT_THROW(GradedMaterial::graded_anisotropy(bulk, std::nan("")), std::invalid_argument);
+  EXPECT_TRUE(GradedMaterial::graded_anisotropy(GradedMaterial::homogeneous(bulk), 1).is_homogeneous());
+  EXPECT_THROW(GradedMaterial::graded_anisotropy(GradedMaterial::homogeneous(bulk), std::nan("")), std::invalid_argument);
+}
+
+// On a graded base the anisotropy is graded at each height and the rest is
+// the base's: on the linear softening (E1, E2, G times r + (1 - r)(1 - n)),
+// sqrt(E1 E2) and G keep the softening, ln(E1/E2) is the bulk's times
+// 1 + (q - 1) n; on a surface layer the interface is kept; and the operation
+// commutes with a rotation of the axis, which touches tau alone.
+TEST(GradedMaterial, GradedAnisotropyOfAGradedBaseKeepsItsGrading) {
+  const OrthotropicMaterial bulk{0.35, 0.6, 0.3, -40.0};
+  const double r = 0.4, q = -0.2, a0 = std::log(1 / 0.6);
+  const GradedMaterial linear = GradedMaterial::power_law(bulk, 1.0, r / (1 - r));
+  const GradedMaterial layer = GradedMaterial::graded_anisotropy(linear, q);
+  for (double n : {0.0, 0.25, 0.6, 1.0}) {
+    const double softening = r + (1 - r) * (1 - n);
+    const DepthModuli m = layer.at(n);
+    EXPECT_NEAR(std::sqrt(m.E1 * m.E2), softening * std::sqrt(0.6), 1e-12) << n;
+    EXPECT_NEAR(std::log(m.E1 / m.E2), a0 * (1 + (q - 1) * n), 1e-12) << n;
+    EXPECT_NEAR(m.G, softening * 0.35, 1e-12) << n;
+    EXPECT_EQ(m.tau_deg, -40.0);
+    EXPECT_NEAR(m.nu21 * m.nu21 * m.E1 / m.E2, 0.3 * 0.3 / 0.6, 1e-12) << n;
+  }
+  EXPECT_NO_THROW(layer.validate());
+  const GradedMaterial surface = GradedMaterial::surface_layer(bulk, 0.15, 0.5);
+  EXPECT_EQ(GradedMaterial::graded_anisotropy(surface, q).interfaces(), surface.interfaces());
+  const GradedMaterial turned_then_graded = GradedMaterial::graded_anisotropy(GradedMaterial::rotated(linear, 25), q);
+  const GradedMaterial graded_then_turned = GradedMaterial::rotated(layer, 25);
+  for (double n : {0.1, 0.5, 0.9}) {
+    const DepthModuli a = turned_then_graded.at(n), b = graded_then_turned.at(n);
+    EXPECT_NEAR(a.E1, b.E1, 1e-12);
+    EXPECT_NEAR(a.E2, b.E2, 1e-12);
+    EXPECT_NEAR(a.nu21, b.nu21, 1e-12);
+    EXPECT_NEAR(a.tau_deg, b.tau_deg, 1e-12);
+  }
 }

@@ -49,12 +49,13 @@ public:
   // depth below the surface: a power law of the depth (the pressure grows like
   // d), regularised at the surface by d0 > 0, equal to `bulk` at the base.
   static GradedMaterial power_law(const OrthotropicMaterial& bulk, double exponent, double d0);
-  // `bulk` with its anisotropy a = ln(E1/E2) times 1 + (q - 1) n/h, q =
-  // surface_anisotropy_ratio: the bulk's at the base, q times it at the
-  // surface (0: isotropic, < 0: the stiff axis turned by 90 deg); sqrt(E1 E2),
-  // G, tau and sqrt(nu12 nu21) the same at every height, so the twin bulk
-  // (E1 and E2 swapped, tau + 90) gives the same layer.  homogeneous(bulk) for q = 1.
-  static GradedMaterial graded_anisotropy(const OrthotropicMaterial& bulk, double surface_anisotropy_ratio);
+  // `base` with its anisotropy a = ln(E1/E2) times 1 + (q - 1) n/h at every
+  // height, q = surface_anisotropy_ratio: the base's at n = 0, q times it at
+  // the surface (0: isotropic, < 0: the stiff axis turned by 90 deg);
+  // sqrt(E1 E2), G, tau and sqrt(nu12 nu21) the base's at every height, so the
+  // twin bulk (E1 and E2 swapped, tau + 90) gives the same layer; `base`
+  // itself for q = 1.
+  static GradedMaterial graded_anisotropy(const GradedMaterial& base, double surface_anisotropy_ratio);
   // `base` with its orthotropic axis turned by surface_rotation_deg * n/h: tau
   // unchanged at the base, turned by surface_rotation_deg at the surface (the
   // fabric of the surface rows need not be the bulk's); `base` itself for 0.
