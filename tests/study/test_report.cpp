@@ -115,6 +115,21 @@ TEST(StudyReport, TauAtZeroTiltIsComparedAsTheStiffAxisDirection) {
   EXPECT_EQ(tau_verdict(-0.01), "differs: 0.0 ± 1.0 deg: the stiff axis along n, 87.0 deg from the paper's");
 }
 
+// The verdict stays the homogeneous fit's (the paper's model); each graded
+// fit's axis at the base is stated beside it.
+TEST(StudyReport, TheTauVerdictNamesTheGradedFitsAxisBesideTheHomogeneousOne) {
+  ScratchDir dir;
+  StudyParameters p = tiny(dir.file("graded"), 0.5, "");
+  p.fit_models = {"spectral", "graded"};
+  p.fit_gradings = {"linear", "anisotropy"};
+  fitted_study(p, 0.4, 2, 0);
+  std::string tau;
+  for (const Comparison& c : compare_with_paper(p, plan_study(p), StudyFolder(p.output_folder)))
+    if (c.statement.rfind("tau at alpha = 0", 0) == 0) tau = c.verdict + ": " + c.measured;
+  EXPECT_EQ(tau, "differs: 0.0 ± 1.0 deg: the stiff axis along n, 87.0 deg from the paper's; the graded fits' axis at "
+                 "the base: anisotropy 0.0 ± 1.0, linear 0.0 ± 1.0 deg");
+}
+
 // "A weaker drop than GG" (RL) is decided only by more than two combined
 // errors.  G/E1 0.4 -> 0.4 / drop with 2.5 % errors at both ends: the drop's
 // error is drop x sqrt(2) x 0.025, so GG's 2 +- 0.0707 against RL's 1.25 +-

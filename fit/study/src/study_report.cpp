@@ -445,6 +445,17 @@ std::vector<Comparison> compare_with_paper(const StudyParameters& p, const Study
                         with_error(axis->second.mean, axis->second.error) + " deg, " +
                         fixed(axis_distance_deg(tau, axis->second.mean), 1) + " deg from the stiff one";
         c.verdict = verdict(true, off <= 3 + 2 * (std::isfinite(err.value) ? err.value : 0));
+        // The verdict is the homogeneous fit's, the paper's model; a graded
+        // fit's tau is its axis at the base, which a grading may move.
+        std::string graded;
+        for (const auto& [key, g] : r.fits) {
+          if (key.first != "GG" || key.second == model || key.second.rfind("graded ", 0) != 0 || g.rows.empty()) continue;
+          const std::size_t j = by_alpha(g).front();
+          if (std::abs(g.number(j, "alpha_deg")) >= 0.5) continue;
+          graded += std::string(graded.empty() ? "" : ", ") + key.second.substr(7) + " " +
+                    with_error(g.number(j, "tau_deg"), g.number(j, "tau_deg_err"));
+        }
+        if (!graded.empty()) c.measured += "; the graded fits' axis at the base: " + graded + " deg";
       }
     }
     if (!have) c.measured = "n/a", c.verdict = verdict(false, false);
