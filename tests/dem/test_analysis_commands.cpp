@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -85,6 +86,30 @@ TEST_F(AnalysisCommands, MicroFromSamplesEqualsMicroFromSnapshots) {
   EXPECT_EQ(back.micro.phi, made.micro.phi);
   EXPECT_EQ(back.micro.fabric.lobes_deg, made.micro.fabric.lobes_deg);
   EXPECT_EQ(back.micro.angle_density, made.micro.angle_density);
+  ASSERT_EQ(back.micro.profile.size(), made.micro.profile.size());
+  EXPECT_EQ(back.micro.profile[5].contacts, made.micro.profile[5].contacts);
+  EXPECT_EQ(back.micro.profile[5].c2, made.micro.profile[5].c2);
+  // A sample of the programs before the fabric by height (5 values a row)
+  // still reads, its fabric by height unknown.
+  {
+    std::ifstream in(sample);
+    std::string text, line;
+    while (std::getline(in, line)) {
+      if (line.rfind("profile_row ", 0) == 0) {
+        std::istringstream words(line);
+        std::string word;
+        line.clear();
+        for (int k = 0; k < 6 && words >> word; ++k) line += (k ? " " : "") + word;
+      }
+      text += line + "\n";
+    }
+    const std::string old_sample = dir_ + "/old.micro";
+    std::ofstream(old_sample) << text;
+    const MicroSample old = read_micro_sample(old_sample);
+    ASSERT_EQ(old.micro.profile.size(), made.micro.profile.size());
+    EXPECT_EQ(old.micro.profile[5].phi, made.micro.profile[5].phi);
+    EXPECT_TRUE(std::isnan(old.micro.profile[5].c2));
+  }
   ASSERT_EQ(run(run_micro_command, {"micro", snapshot(), snapshot(), "--out", dir_ + "/from_snap", "--no-plot"}), 0);
   ASSERT_EQ(run(run_micro_command, {"micro", sample, sample, "--out", dir_ + "/from_sample", "--no-plot"}), 0);
   for (const char* f : {"micro_summary.csv", "micro_profiles.csv", "micro_angles.csv", "micro_mobilisation.csv"}) {

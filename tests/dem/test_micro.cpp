@@ -85,6 +85,29 @@ TEST(Micro, SquareLatticeHasKnownPhiZAnglesAndMobilisation) {
   EXPECT_DOUBLE_EQ(m.profile[11].Z, 3.0);  // top row
 }
 
+// The fabric by height: in the square lattice each unit bin above the base
+// holds the horizontal contacts of one row (a = 90 deg, cos 2a = -1) and the
+// vertical ones above it (a = 0, +1), 8 each: <cos 2a> = 0.  Without the
+// horizontal contacts of rows 7 and up, the bins from 6 on hold vertical
+// contacts alone: <cos 2a> = 1; the top bin (row 12, nothing above) none.
+TEST(Micro, FabricByHeightCountsTheContactsWhosePointIsInTheBin) {
+  Packing p = square_lattice(8, 12);
+  const auto upper_horizontal = [&](const Contact& c) {
+    const double yi = p.grains[static_cast<std::size_t>(c.i)].y, yj = p.grains[static_cast<std::size_t>(c.j)].y;
+    return yi == yj && yi > 7;
+  };
+  p.contacts.erase(std::remove_if(p.contacts.begin(), p.contacts.end(), upper_horizontal), p.contacts.end());
+  const SnapshotMicro m = analyse_microstructure(p, MicroOptions{});
+  ASSERT_EQ(m.profile.size(), 12u);
+  for (std::size_t b = 0; b < 11; ++b) {
+    EXPECT_EQ(m.profile[b].contacts, b < 6 ? 16 : 8) << b;
+    EXPECT_NEAR(m.profile[b].c2, b < 6 ? 0.0 : 1.0, 1e-12) << b;
+    EXPECT_NEAR(m.profile[b].s2, 0.0, 1e-12) << b;
+  }
+  EXPECT_EQ(m.profile[11].contacts, 0);
+  EXPECT_TRUE(std::isnan(m.profile[11].c2));
+}
+
 TEST(Micro, TriangularLatticeIsIsotropicToFourthOrderWithZSix) {
   LatticePackingOptions lo;
   lo.columns = 10;

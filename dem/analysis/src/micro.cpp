@@ -264,7 +264,20 @@ SnapshotMicro analyse_microstructure(const Packing& p, const MicroOptions& o) {
 
   // Profiles versus height above the base level.
   const int bins = static_cast<int>(std::ceil((m.surface_level - m.base_level) / o.profile_bin));
-  std::vector<long> count(static_cast<std::size_t>(std::max(bins, 0)), 0), contacts(count.size(), 0);
+  std::vector<long> count(static_cast<std::size_t>(std::max(bins, 0)), 0), contacts(count.size(), 0),
+      fabric_contacts(count.size(), 0);
+  std::vector<double> bin_c2(count.size(), 0), bin_s2(count.size(), 0);
+  for (const Contact& c : p.contacts) {
+    if (!carries(c)) continue;
+    const ContactGeometry geo = contact_geometry(p, c);
+    const double height = p.grains[static_cast<std::size_t>(c.i)].y + geo.l_i * geo.ny - m.base_level;
+    if (height < 0 || height >= bins * o.profile_bin) continue;
+    const auto b = static_cast<std::size_t>(height / o.profile_bin);
+    const double a = std::atan2(geo.nx, geo.ny);
+    ++fabric_contacts[b];
+    bin_c2[b] += std::cos(2 * a);
+    bin_s2[b] += std::sin(2 * a);
+  }
   for (std::size_t k = 0; k < p.grains.size(); ++k) {
     const Grain& g = p.grains[k];
     const double height = g.y - m.base_level;
@@ -280,6 +293,11 @@ SnapshotMicro analyse_microstructure(const Packing& p, const MicroOptions& o) {
     row.phi = volume_fraction(p, m.base_level + row.y_lo, m.base_level + row.y_hi);
     row.grains = count[static_cast<std::size_t>(b)];
     row.Z = row.grains ? double(contacts[static_cast<std::size_t>(b)]) / double(row.grains) : kNaN;
+    row.contacts = fabric_contacts[static_cast<std::size_t>(b)];
+    if (row.contacts > 0) {
+      row.c2 = bin_c2[static_cast<std::size_t>(b)] / double(row.contacts);
+      row.s2 = bin_s2[static_cast<std::size_t>(b)] / double(row.contacts);
+    }
     m.profile.push_back(row);
   }
   return m;

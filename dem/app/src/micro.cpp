@@ -205,14 +205,18 @@ int micro_main(int argc, const char* const* argv) {
     std::size_t bins = 0;
     for (const Sample* smp : g.samples) bins = std::max(bins, smp->micro.profile.size());
     const Cells none = [](Table&, std::size_t) {};
-    for (const std::string name : {"phi", "Z"})
+    // fabric_c2, fabric_s2: <cos 2a>, <sin 2a> of the bin's contacts (the
+    // axis of most contacts at atan2(s2, c2) / 2 from n toward +t).
+    const std::pair<const char*, double ProfileRow::*> quantities[] = {
+        {"phi", &ProfileRow::phi}, {"Z", &ProfileRow::Z}, {"fabric_c2", &ProfileRow::c2}, {"fabric_s2", &ProfileRow::s2}};
+    for (const auto& [name, field] : quantities)
       binned_rows(
           profiles, key, g, bins,
-          [&](const Sample& smp, std::size_t b) {
-            if (b >= smp.micro.profile.size()) return double(NAN);
-            return name == "phi" ? smp.micro.profile[b].phi : smp.micro.profile[b].Z;
+          [&, field = field](const Sample& smp, std::size_t b) {
+            return b < smp.micro.profile.size() ? smp.micro.profile[b].*field : double(NAN);
           },
-          [&](Table& t, std::size_t b) { t.add(b * o.profile_bin).add((b + 1) * o.profile_bin).add(name); }, none);
+          [&, name = name](Table& t, std::size_t b) { t.add(b * o.profile_bin).add((b + 1) * o.profile_bin).add(name); },
+          none);
     const FabricFit fit = mean_fabric(g);
     binned_rows(
         angles, key, g, static_cast<std::size_t>(o.angle_bins),

@@ -8,7 +8,8 @@
 //    the bulk is the band [base + exclude_base, surface - exclude_surface];
 //  - phi: disc area inside a band (exact disc-strip intersections) over its
 //    area; Z: contacts per mobile grain whose centre is in the band; bulk
-//    contacts (mobilisation, angles) are those whose contact point is in it;
+//    contacts (mobilisation, angles) are those whose contact point is in it,
+//    and so are a height bin's (its fabric);
 //  - angles: of the contact normal from n, positive toward +t, each contact
 //    counted as both n and -n, so the distribution is pi-periodic.
 #pragma once
@@ -17,6 +18,7 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace granular::dem {
@@ -62,10 +64,15 @@ struct FabricFit {
 };
 FabricFit fit_fabric(double c2, double s2, double c4, double s4);
 
+// One height bin.  The fabric is that of the contacts whose contact point
+// lies in the bin (the bulk's rule): <cos 2a>, <sin 2a> of their angles, NaN
+// without contacts (or in a sample written before it was kept).
 struct ProfileRow {
   double y_lo = 0, y_hi = 0;  // above the base level
   double phi = 0, Z = 0;
   long grains = 0;
+  long contacts = 0;
+  double c2 = std::numeric_limits<double>::quiet_NaN(), s2 = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct SnapshotMicro {
