@@ -97,33 +97,42 @@ def versus_alpha(directory, summary):
     save(fig, os.path.join(directory, "micro_alpha.png"))
 
 
+def fabric_by_height(c2, s2):
+    """a2 and theta2 (deg) of P(a) = [1 + a2 cos 2(a - theta2)] / 2 pi from
+    <cos 2a> and <sin 2a> (value, error) per height, errors propagated."""
+    a2, theta2 = {}, {}
+    for y in sorted(set(c2) & set(s2)):
+        (c, ec), (s, es) = c2[y], s2[y]
+        r2 = c * c + s * s
+        if r2 == 0:
+            continue
+        a2[y] = (2 * math.sqrt(r2), 2 * math.hypot(c * ec, s * es) / math.sqrt(r2))
+        theta2[y] = (0.5 * math.degrees(math.atan2(s, c)), 0.5 * math.degrees(math.hypot(s * ec, c * es) / r2))
+    return a2, theta2
+
+
 def profiles(directory):
     _, rows = read_table(os.path.join(directory, "micro_profiles.csv"))
-    # The fabric by height (samples written before it was kept lack it):
-    # <cos 2a> with its error (> 0: most contacts along n, < 0: along t) and
-    # the axis theta2 = atan2(<sin 2a>, <cos 2a>) / 2 of most contacts.
+    # The fabric by height (samples written before it was kept lack it).
     fabric = any(r["quantity"] == "fabric_c2" for r in rows)
-    panels = ("phi", "Z", "fabric_c2", "theta2") if fabric else ("phi", "Z")
+    panels = ("phi", "Z", "a2", "theta2") if fabric else ("phi", "Z")
     fig, axes = plt.subplots(1, len(panels), figsize=(4.5 * len(panels), 4.5), sharey=True, constrained_layout=True)
     for (prep, alpha) in sorted({(r["preparation"], num(r["alpha_deg"])) for r in rows}):
         def column(q):
             sel = [r for r in rows if r["preparation"] == prep and num(r["alpha_deg"]) == alpha and r["quantity"] == q]
             return {0.5 * (num(r["y_lo_over_d"]) + num(r["y_hi_over_d"])): (num(r["mean"]), num(r["err"])) for r in sel}
-        c2, s2 = column("fabric_c2"), column("fabric_s2")
-        theta2 = {y: (0.5 * math.degrees(math.atan2(s2[y][0], c2[y][0])), math.nan) for y in sorted(set(c2) & set(s2))}
+        a2, theta2 = fabric_by_height(column("fabric_c2"), column("fabric_s2"))
         for ax, q in zip(axes, panels):
-            values = theta2 if q == "theta2" else column(q)
+            values = {"a2": a2, "theta2": theta2}.get(q) or column(q)
             y = sorted(values)
             errors = [values[k][1] for k in y]
             ax.errorbar([values[k][0] for k in y], y, xerr=None if all(math.isnan(e) for e in errors) else errors,
                         marker=".", capsize=2, label=f"{prep} {alpha:g} deg")
-    labels = {"phi": "phi", "Z": "Z", "fabric_c2": "fabric <cos 2a> (> 0: contacts along n)",
-              "theta2": "axis of most contacts theta2 (deg from n)"}
+    labels = {"phi": "phi", "Z": "Z", "a2": "fabric anisotropy a2 of the bin's contacts",
+              "theta2": "axis of most contacts theta2 (deg from n toward +t)"}
     for ax, q in zip(axes, panels):
         ax.set_xlabel(labels[q])
         ax.grid(alpha=0.3)
-    if fabric:
-        axes[2].axvline(0, color="0.5", lw=0.8)
     axes[0].set_ylabel("height above base (<d>)")
     axes[-1].legend(fontsize=8)
     save(fig, os.path.join(directory, "micro_profiles.png"))
