@@ -357,8 +357,9 @@ int main(int argc, char** argv) {
     cli.option("grading", "--model graded: surface (delta, stiffness), surface-shear (delta, stiffness, shear), "
                "power (exponent, d0), linear (surface_ratio), rotation (surface_rotation_deg: the axis turning "
                "linearly with height), linear-rotation (surface_ratio, surface_rotation_deg), anisotropy "
-               "(surface_anisotropy_ratio: ln(E1/E2) scaling linearly with height) or linear-anisotropy "
-               "(surface_ratio, surface_anisotropy_ratio)", s.grading);
+               "(surface_anisotropy_ratio: ln(E1/E2) scaling linearly with height), linear-anisotropy "
+               "(surface_ratio, surface_anisotropy_ratio) or skin (delta, skin_anisotropy_ratio, skin_rotation_deg: "
+               "a top layer of its own anisotropy and axis)", s.grading);
     cli.flag("profile",
              "--model graded: also profile chi2 along each grading parameter (the others refitted at each value) for "
              "its interval, where chi2 rises by one stated error's worth; about as many FE solves again",

@@ -31,6 +31,9 @@ GradingFamily GradingFamily::named(const std::string& name) {
   else if (name == "linear-rotation") f.extras_ = {ratio, rotation};
   else if (name == "anisotropy") f.extras_ = {anisotropy};
   else if (name == "linear-anisotropy") f.extras_ = {ratio, anisotropy};
+  else if (name == "skin")
+    f.extras_ = {{"delta", Range::unit, {0.1, 0.2}}, {"skin_anisotropy_ratio", Range::free, {0.5, 1.5, 2.5}},
+                 {"skin_rotation_deg", Range::angle, {-20, 0, 20}}};
   else throw std::invalid_argument("unknown grading '" + name + "' (" + names_text() + ")");
   return f;
 }
@@ -65,6 +68,7 @@ GradedMaterial GradingFamily::material(const OrthotropicMaterial& bulk, const st
   if (name_ == "linear-rotation") return GradedMaterial::rotated(linear_grading(bulk, x[0]), x[1]);
   if (name_ == "anisotropy") return GradedMaterial::graded_anisotropy(GradedMaterial::homogeneous(bulk), x[0]);
   if (name_ == "linear-anisotropy") return GradedMaterial::graded_anisotropy(linear_grading(bulk, x[0]), x[1]);
+  if (name_ == "skin") return GradedMaterial::surface_skin(bulk, x[0], x[1], x[2]);
   return GradedMaterial::surface_layer(bulk, x[0], x[1], name_ == "surface-shear" ? x[2] : 1.0);
 }
 

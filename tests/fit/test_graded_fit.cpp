@@ -40,7 +40,7 @@ TEST(GradingFamily, SearchCoordinatesRoundTripAndStayInRange) {
   for (const GradingCatalogEntry& e : grading_catalog)
     EXPECT_EQ(GradingFamily::named(std::string(e.name)).n_extra(), e.n_extra) << e.name;
   EXPECT_EQ(grading_catalog_entry("base"), nullptr);
-  EXPECT_EQ(grading_names_joined("|"), "surface|surface-shear|power|linear|rotation|linear-rotation|anisotropy|linear-anisotropy");
+  EXPECT_EQ(grading_names_joined("|"), "surface|surface-shear|power|linear|rotation|linear-rotation|anisotropy|linear-anisotropy|skin");
   // A search that drives r to 1 in floating point has reached the linear
   // family's limit, the homogeneous layer (it threw, as a power law of d0 = inf).
   const GradingFamily linear = GradingFamily::named("linear");
@@ -309,6 +309,21 @@ TEST(GradedFit, RecoversAnAnisotropyVanishingAtTheSurface) {
   std::printf("[ figures  ] chi2 rise to the homogeneous layer %.1f, one error's rise %.2f\n",
               layer.homogeneous.chi2 - g.chi2, g.profile_threshold[4]);
   EXPECT_GT(layer.homogeneous.chi2 - g.chi2, 9 * g.profile_threshold[4]);
+}
+
+// A uniform bulk under a skin of 0.15 h twice as anisotropic and turned by
+// -25 deg (noise a third of the usual): 'skin' recovers the seven parameters
+// within 3.5 stated sigma.  Measured (seed 16): delta 0.125 +- 0.053, ratio
+// 2.33 +- 0.84, rotation -33.0 +- 4.7; chi2 624.3 against 1943.5 homogeneous.
+TEST(GradedFit, RecoversASkinOfItsOwnAnisotropyAndAxis) {
+  const OrthotropicMaterial bulk{0.3, 0.6, 0.3, 20};
+  SyntheticLayer layer(GradedMaterial::surface_skin(bulk, 0.15, 2.0, -25.0), 0.05, 16);
+  const GradedFitResult g = fit_family(layer, "skin");
+  const std::vector<double> truth{0.3, 0.6, 0.3, 20, 0.15, 2.0, -25.0};
+  ASSERT_EQ(g.parameter_names[6], "skin_rotation_deg");
+  for (std::size_t a = 0; a < truth.size(); ++a)
+    EXPECT_LT(std::abs(g.parameters[a] - truth[a]), 3.5 * g.errors[a]) << g.parameter_names[a];
+  EXPECT_LT(g.chi2, layer.homogeneous.chi2);
 }
 
 // A layer both soft at the surface (linear, r = 0.5) and isotropic there

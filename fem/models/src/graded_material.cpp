@@ -84,23 +84,42 @@ GradedMaterial GradedMaterial::power_law(const OrthotropicMaterial& bulk, double
                             bulk.describe());
 }
 
+namespace {
+// m with its anisotropy a = ln(E1/E2) times `factor`; sqrt(E1 E2), G and
+// sqrt(nu12 nu21) kept: the twin (E1, E2 swapped, tau + 90) of m gives the
+// twin of the result.
+DepthModuli with_anisotropy_times(DepthModuli m, double factor) {
+  const double a0 = std::log(m.E1 / m.E2), a = a0 * factor, mean = std::sqrt(m.E1 * m.E2);
+  m.E1 = mean * std::exp(a / 2);
+  m.E2 = mean * std::exp(-a / 2);
+  m.nu21 *= std::exp((a0 - a) / 2);
+  return m;
+}
+}  // namespace
+
 GradedMaterial GradedMaterial::graded_anisotropy(const GradedMaterial& base, double surface_anisotropy_ratio) {
   if (!std::isfinite(surface_anisotropy_ratio)) throw std::invalid_argument("graded anisotropy: the ratio must be finite");
   if (surface_anisotropy_ratio == 1) return base;
-  // At each height a = ln(E1/E2) times 1 + (q - 1) n; sqrt(E1 E2), G and
-  // sqrt(nu12 nu21) kept: the twin (E1, E2 swapped, tau + 90) of every height
-  // gives the same layer, and a base whose moduli scale together keeps its scale.
+  // A base whose moduli scale together keeps its scale at each height.
   auto at = [moduli = base.moduli_, q = surface_anisotropy_ratio](double n) {
-    DepthModuli m = moduli(n);
-    const double a0 = std::log(m.E1 / m.E2), a = a0 * (1 + (q - 1) * n), mean = std::sqrt(m.E1 * m.E2);
-    m.E1 = mean * std::exp(a / 2);
-    m.E2 = mean * std::exp(-a / 2);
-    m.nu21 *= std::exp((a0 - a) / 2);
-    return m;
+    return with_anisotropy_times(moduli(n), 1 + (q - 1) * n);
   };
   return GradedMaterial(at, base.interfaces_,
                         "anisotropy ln(E1/E2) times " + format_double(surface_anisotropy_ratio) + " at the surface, " +
                             base.describe());
+}
+
+GradedMaterial GradedMaterial::surface_skin(const OrthotropicMaterial& bulk, double delta, double anisotropy_ratio,
+                                            double rotation_deg) {
+  if (!(delta > 0 && delta < 1)) throw std::invalid_argument("surface skin thickness delta must be in (0, 1)");
+  if (!std::isfinite(anisotropy_ratio) || !std::isfinite(rotation_deg))
+    throw std::invalid_argument("surface skin: the anisotropy ratio and the rotation must be finite");
+  DepthModuli skin = with_anisotropy_times(DepthModuli::of(bulk), anisotropy_ratio);
+  skin.tau_deg += rotation_deg;
+  GradedMaterial g = layered({1.0 - delta}, {DepthModuli::of(bulk), skin});
+  g.description_ = "surface skin delta=" + format_double(delta) + " anisotropy times " + format_double(anisotropy_ratio) +
+                   " axis turned by " + format_double(rotation_deg) + " deg on " + bulk.describe();
+  return g;
 }
 
 GradedMaterial GradedMaterial::rotated(const GradedMaterial& base, double surface_rotation_deg) {

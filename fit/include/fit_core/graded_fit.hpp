@@ -25,6 +25,8 @@ public:
   //   anisotropy:     surface_anisotropy_ratio (graded_anisotropy: ln(E1/E2) times 1 + (q - 1) n/h)
   //   linear-anisotropy: surface_ratio, surface_anisotropy_ratio (graded_anisotropy of the linear:
   //                   the stiffness and the anisotropy graded apart)
+  //   skin:           delta, skin_anisotropy_ratio, skin_rotation_deg (surface_skin: a top layer
+  //                   of its own anisotropy and axis)
   // The names are grading_catalog's.  Throws std::invalid_argument for another name.
   static GradingFamily named(const std::string& name);
   static std::vector<std::string> names();

@@ -15,7 +15,7 @@ struct GradingCatalogEntry {
   std::size_t n_extra;  // parameters beside the bulk's four
 };
 
-inline constexpr std::array<GradingCatalogEntry, 8> grading_catalog{{
+inline constexpr std::array<GradingCatalogEntry, 9> grading_catalog{{
     {"surface", 2},
     {"surface-shear", 3},
     {"power", 2},
@@ -24,6 +24,7 @@ inline constexpr std::array<GradingCatalogEntry, 8> grading_catalog{{
     {"linear-rotation", 2},
     {"anisotropy", 1},
     {"linear-anisotropy", 2},
+    {"skin", 3},
 }};
 
 // The entry of `name`; nullptr for a name not in the catalog.

@@ -172,6 +172,10 @@ std::string grading_description(const std::string& grading) {
     return "The layer's " + linear + ", and its " + anisotropy + ", with G/sqrt(E1 E2), tau and sqrt(nu12 nu21) the "
            "same at every height: the softening and the anisotropy's grading, which differ at low tilt, are fitted "
            "together.";
+  if (grading == "skin")
+    return "The layer is the bulk below the height 1 - delta and a skin above it whose anisotropy ln(E1/E2) is "
+           "skin_anisotropy_ratio times the bulk's and whose axis is turned by skin_rotation_deg (sqrt(E1 E2), G and "
+           "sqrt(nu12 nu21) the bulk's): the top row of a DEM layer has a contact fabric of its own.";
   return "The layer's moduli vary with the height by the grading '" + grading + "' (fit/README.md, \"Graded fit\").";
 }
 

@@ -374,6 +374,26 @@ TEST(GradedMaterial, GradedAnisotropyScalesLnE1OverE2AndIsTwinInvariant) {
   EXPECT_THROW(GradedMaterial::graded_anisotropy(GradedMaterial::homogeneous(bulk), std::nan("")), std::invalid_argument);
 }
 
+// A surface skin is the bulk below 1 - delta and, above, the bulk with its
+// ln(E1/E2) times q and its axis turned, the invariants of the twin kept;
+// the interface is where the FE quadrature splits.
+TEST(GradedMaterial, SurfaceSkinHasItsOwnAnisotropyAndAxisAboveTheInterface) {
+  const OrthotropicMaterial bulk{0.3, 0.6, 0.25, -30.0};
+  const GradedMaterial skin = GradedMaterial::surface_skin(bulk, 0.15, 2.0, -25.0);
+  ASSERT_EQ(skin.interfaces(), std::vector<double>{0.85});
+  const DepthModuli below = skin.at(0.5), above = skin.at(0.9);
+  EXPECT_NEAR(below.E2, 0.6, 1e-12);
+  EXPECT_EQ(below.tau_deg, -30.0);
+  EXPECT_NEAR(std::log(above.E1 / above.E2), 2 * std::log(1 / 0.6), 1e-12);
+  EXPECT_NEAR(above.E1 * above.E2, 0.6, 1e-12);
+  EXPECT_NEAR(above.G, below.G, 1e-15);
+  EXPECT_NEAR(above.nu21 * above.nu21 * above.E1 / above.E2, 0.25 * 0.25 / 0.6, 1e-12);
+  EXPECT_EQ(above.tau_deg, -55.0);
+  EXPECT_NO_THROW(skin.validate());
+  EXPECT_THROW(GradedMaterial::surface_skin(bulk, 0.0, 2.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(GradedMaterial::surface_skin(bulk, 0.1, std::nan(""), 0.0), std::invalid_argument);
+}
+
 // On a graded base the anisotropy is graded at each height and the rest is
 // the base's: on the linear softening (E1, E2, G times r + (1 - r)(1 - n)),
 // sqrt(E1 E2) and G keep the softening, ln(E1/E2) is the bulk's times

@@ -56,6 +56,13 @@ public:
   // twin bulk (E1 and E2 swapped, tau + 90) gives the same layer; `base`
   // itself for q = 1.
   static GradedMaterial graded_anisotropy(const GradedMaterial& base, double surface_anisotropy_ratio);
+  // `bulk` below the height 1 - delta; above it a skin of the bulk's moduli
+  // with ln(E1/E2) times `anisotropy_ratio` (sqrt(E1 E2), G and sqrt(nu12
+  // nu21) kept, as in graded_anisotropy) and its axis turned by
+  // `rotation_deg`: the DEM's top row has a contact fabric of its own
+  // (data/README.md, "the contact fabric versus height").
+  static GradedMaterial surface_skin(const OrthotropicMaterial& bulk, double delta, double anisotropy_ratio,
+                                     double rotation_deg);
   // `base` with its orthotropic axis turned by surface_rotation_deg * n/h: tau
   // unchanged at the base, turned by surface_rotation_deg at the surface (the
   // fabric of the surface rows need not be the bulk's); `base` itself for 0.
