@@ -89,7 +89,8 @@ TEST_F(AnalysisCommands, MicroFromSamplesEqualsMicroFromSnapshots) {
   ASSERT_EQ(back.micro.profile.size(), made.micro.profile.size());
   EXPECT_EQ(back.micro.profile[5].contacts, made.micro.profile[5].contacts);
   EXPECT_EQ(back.micro.profile[5].c2, made.micro.profile[5].c2);
-  // A sample of the programs before the fabric by height (5 values a row)
+  EXPECT_EQ(back.micro.profile[5].mobilisation, made.micro.profile[5].mobilisation);
+  // A sample of the programs before the contacts by height (5 values a row)
   // still reads, its fabric by height unknown.
   {
     std::ifstream in(sample);

@@ -90,6 +90,8 @@ TEST(Micro, SquareLatticeHasKnownPhiZAnglesAndMobilisation) {
 // vertical ones above it (a = 0, +1), 8 each: <cos 2a> = 0.  Without the
 // horizontal contacts of rows 7 and up, the bins from 6 on hold vertical
 // contacts alone: <cos 2a> = 1; the top bin (row 12, nothing above) none.
+// The mobilisation of each contact is set by its column: every bin holds
+// whole periods of the four columns.
 TEST(Micro, FabricByHeightCountsTheContactsWhosePointIsInTheBin) {
   Packing p = square_lattice(8, 12);
   const auto upper_horizontal = [&](const Contact& c) {
@@ -103,6 +105,8 @@ TEST(Micro, FabricByHeightCountsTheContactsWhosePointIsInTheBin) {
     EXPECT_EQ(m.profile[b].contacts, b < 6 ? 16 : 8) << b;
     EXPECT_NEAR(m.profile[b].c2, b < 6 ? 0.0 : 1.0, 1e-12) << b;
     EXPECT_NEAR(m.profile[b].s2, 0.0, 1e-12) << b;
+    // Mobilisation by the column of grain i, the same in every row: 0.6625.
+    EXPECT_NEAR(m.profile[b].mobilisation, 0.6625, 1e-12) << b;
   }
   EXPECT_EQ(m.profile[11].contacts, 0);
   EXPECT_TRUE(std::isnan(m.profile[11].c2));

@@ -113,9 +113,10 @@ def fabric_by_height(c2, s2):
 
 def profiles(directory):
     _, rows = read_table(os.path.join(directory, "micro_profiles.csv"))
-    # The fabric by height (samples written before it was kept lack it).
+    # The contacts by height: mobilisation and fabric (samples written before
+    # they were kept lack them).
     fabric = any(r["quantity"] == "fabric_c2" for r in rows)
-    panels = ("phi", "Z", "a2", "theta2") if fabric else ("phi", "Z")
+    panels = ("phi", "Z", "mobilisation", "a2", "theta2") if fabric else ("phi", "Z")
     fig, axes = plt.subplots(1, len(panels), figsize=(4.5 * len(panels), 4.5), sharey=True, constrained_layout=True)
     for (prep, alpha) in sorted({(r["preparation"], num(r["alpha_deg"])) for r in rows}):
         def column(q):
@@ -128,7 +129,7 @@ def profiles(directory):
             errors = [values[k][1] for k in y]
             ax.errorbar([values[k][0] for k in y], y, xerr=None if all(math.isnan(e) for e in errors) else errors,
                         marker=".", capsize=2, label=f"{prep} {alpha:g} deg")
-    labels = {"phi": "phi", "Z": "Z", "a2": "fabric anisotropy a2 of the bin's contacts",
+    labels = {"phi": "phi", "Z": "Z", "mobilisation": "mobilisation |ft| / (mu fn)", "a2": "fabric anisotropy a2 of the bin's contacts",
               "theta2": "axis of most contacts theta2 (deg from n toward +t)"}
     for ax, q in zip(axes, panels):
         ax.set_xlabel(labels[q])

@@ -266,7 +266,7 @@ SnapshotMicro analyse_microstructure(const Packing& p, const MicroOptions& o) {
   const int bins = static_cast<int>(std::ceil((m.surface_level - m.base_level) / o.profile_bin));
   std::vector<long> count(static_cast<std::size_t>(std::max(bins, 0)), 0), contacts(count.size(), 0),
       fabric_contacts(count.size(), 0);
-  std::vector<double> bin_c2(count.size(), 0), bin_s2(count.size(), 0);
+  std::vector<double> bin_c2(count.size(), 0), bin_s2(count.size(), 0), bin_ratio(count.size(), 0);
   for (const Contact& c : p.contacts) {
     if (!carries(c)) continue;
     const ContactGeometry geo = contact_geometry(p, c);
@@ -277,6 +277,7 @@ SnapshotMicro analyse_microstructure(const Packing& p, const MicroOptions& o) {
     ++fabric_contacts[b];
     bin_c2[b] += std::cos(2 * a);
     bin_s2[b] += std::sin(2 * a);
+    bin_ratio[b] += std::min(1.0, std::abs(c.ft) / (p.law.mu * c.fn));
   }
   for (std::size_t k = 0; k < p.grains.size(); ++k) {
     const Grain& g = p.grains[k];
@@ -297,6 +298,7 @@ SnapshotMicro analyse_microstructure(const Packing& p, const MicroOptions& o) {
     if (row.contacts > 0) {
       row.c2 = bin_c2[static_cast<std::size_t>(b)] / double(row.contacts);
       row.s2 = bin_s2[static_cast<std::size_t>(b)] / double(row.contacts);
+      row.mobilisation = bin_ratio[static_cast<std::size_t>(b)] / double(row.contacts);
     }
     m.profile.push_back(row);
   }

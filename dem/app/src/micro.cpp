@@ -208,7 +208,8 @@ int micro_main(int argc, const char* const* argv) {
     // fabric_c2, fabric_s2: <cos 2a>, <sin 2a> of the bin's contacts (the
     // axis of most contacts at atan2(s2, c2) / 2 from n toward +t).
     const std::pair<const char*, double ProfileRow::*> quantities[] = {
-        {"phi", &ProfileRow::phi}, {"Z", &ProfileRow::Z}, {"fabric_c2", &ProfileRow::c2}, {"fabric_s2", &ProfileRow::s2}};
+        {"phi", &ProfileRow::phi},         {"Z", &ProfileRow::Z}, {"fabric_c2", &ProfileRow::c2},
+        {"fabric_s2", &ProfileRow::s2}, {"mobilisation", &ProfileRow::mobilisation}};
     for (const auto& [name, field] : quantities)
       binned_rows(
           profiles, key, g, bins,

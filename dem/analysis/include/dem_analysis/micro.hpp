@@ -64,15 +64,17 @@ struct FabricFit {
 };
 FabricFit fit_fabric(double c2, double s2, double c4, double s4);
 
-// One height bin.  The fabric is that of the contacts whose contact point
-// lies in the bin (the bulk's rule): <cos 2a>, <sin 2a> of their angles, NaN
-// without contacts (or in a sample written before it was kept).
+// One height bin.  Its contacts are those whose contact point lies in the
+// bin (the bulk's rule): their fabric <cos 2a>, <sin 2a> and their mean
+// mobilisation |ft| / (mu fn), NaN without contacts (or in a sample written
+// before they were kept).
 struct ProfileRow {
   double y_lo = 0, y_hi = 0;  // above the base level
   double phi = 0, Z = 0;
   long grains = 0;
   long contacts = 0;
   double c2 = std::numeric_limits<double>::quiet_NaN(), s2 = std::numeric_limits<double>::quiet_NaN();
+  double mobilisation = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct SnapshotMicro {
