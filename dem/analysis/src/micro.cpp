@@ -43,6 +43,25 @@ std::vector<int> contact_counts(const Packing& p) {
   return z;
 }
 
+// What the bulk statistics and the height profiles read of one load-bearing contact.
+struct ContactSample {
+  double y;      // height of the contact point
+  double angle;  // of the normal from n, positive toward +t (rad)
+  double ratio;  // mobilisation |ft| / (mu fn), at most 1
+};
+
+std::vector<ContactSample> load_bearing_contacts(const Packing& p) {
+  std::vector<ContactSample> samples;
+  samples.reserve(p.contacts.size());
+  for (const Contact& c : p.contacts) {
+    if (!carries(c)) continue;
+    const ContactGeometry geo = contact_geometry(p, c);
+    samples.push_back({p.grains[static_cast<std::size_t>(c.i)].y + geo.l_i * geo.ny, std::atan2(geo.nx, geo.ny),
+                       std::min(1.0, std::abs(c.ft) / (p.law.mu * c.fn))});
+  }
+  return samples;
+}
+
 // Angle in degrees reduced to (-90, 90].
 double reduce_half_turn(double deg) {
   double a = std::fmod(deg, 180.0);
@@ -226,19 +245,16 @@ SnapshotMicro analyse_microstructure(const Packing& p, const MicroOptions& o) {
   double sum_ratio = 0, c2 = 0, s2 = 0, c4 = 0, s4 = 0;
   long above = 0, sliding = 0;
   const double angle_bin = 2 * M_PI / o.angle_bins;
-  for (const Contact& c : p.contacts) {
-    if (!carries(c)) continue;
-    const ContactGeometry geo = contact_geometry(p, c);
-    const double y_contact = p.grains[static_cast<std::size_t>(c.i)].y + geo.l_i * geo.ny;
-    if (y_contact < lo || y_contact >= hi) continue;
+  const std::vector<ContactSample> samples = load_bearing_contacts(p);
+  for (const ContactSample& c : samples) {
+    if (c.y < lo || c.y >= hi) continue;
     ++m.bulk_contacts;
-    const double ratio = std::min(1.0, std::abs(c.ft) / (p.law.mu * c.fn));
-    sum_ratio += ratio;
-    above += ratio > 0.9;
-    sliding += ratio >= 1 - o.sliding_tolerance;
+    sum_ratio += c.ratio;
+    above += c.ratio > 0.9;
+    sliding += c.ratio >= 1 - o.sliding_tolerance;
     m.mobilisation_density[std::min<std::size_t>(m.mobilisation_density.size() - 1,
-                                                 static_cast<std::size_t>(ratio * o.mobilisation_bins))] += 1;
-    const double a = std::atan2(geo.nx, geo.ny);  // from n, positive toward +t
+                                                 static_cast<std::size_t>(c.ratio * o.mobilisation_bins))] += 1;
+    const double a = c.angle;
     c2 += std::cos(2 * a);
     s2 += std::sin(2 * a);
     c4 += std::cos(4 * a);
@@ -267,17 +283,14 @@ SnapshotMicro analyse_microstructure(const Packing& p, const MicroOptions& o) {
   std::vector<long> count(static_cast<std::size_t>(std::max(bins, 0)), 0), contacts(count.size(), 0),
       fabric_contacts(count.size(), 0);
   std::vector<double> bin_c2(count.size(), 0), bin_s2(count.size(), 0), bin_ratio(count.size(), 0);
-  for (const Contact& c : p.contacts) {
-    if (!carries(c)) continue;
-    const ContactGeometry geo = contact_geometry(p, c);
-    const double height = p.grains[static_cast<std::size_t>(c.i)].y + geo.l_i * geo.ny - m.base_level;
+  for (const ContactSample& c : samples) {
+    const double height = c.y - m.base_level;
     if (height < 0 || height >= bins * o.profile_bin) continue;
     const auto b = static_cast<std::size_t>(height / o.profile_bin);
-    const double a = std::atan2(geo.nx, geo.ny);
     ++fabric_contacts[b];
-    bin_c2[b] += std::cos(2 * a);
-    bin_s2[b] += std::sin(2 * a);
-    bin_ratio[b] += std::min(1.0, std::abs(c.ft) / (p.law.mu * c.fn));
+    bin_c2[b] += std::cos(2 * c.angle);
+    bin_s2[b] += std::sin(2 * c.angle);
+    bin_ratio[b] += c.ratio;
   }
   for (std::size_t k = 0; k < p.grains.size(); ++k) {
     const Grain& g = p.grains[k];
