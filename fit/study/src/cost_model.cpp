@@ -58,21 +58,21 @@ double modes_seconds(int grains) {
 }
 
 // One fit of an ensemble's theta profiles (the model's cost per angle at 3
-// theta; graded: the homogeneous fit, then 50 to 130 FE solves, 27 to 49 s
-// per angle at 5 theta on the paper_mu0.1 GG stage, three processes sharing
-// 2 cores: about 27 s of one core; its profile of r, 60 to 90 solves more).
-// A family of two extras searches and profiles about 4 times as long:
-// linear-rotation on paper_mu0.5 GG at 100 packings, 5 theta, took 1.3 to 11
-// min of wall per angle (43 min for ten) as one of three processes on 2
-// cores, about 170 s of one core per angle against the linear's 47.  Hence
-// the square of the extras' count (three: extrapolated).  Each axis start
-// beyond the first adds about 0.45 of a one-start fit (its search; the
-// profile is made once): linear at GG 9 deg, 100 packings, took about 170,
-// 340 and 524 FE solves with 1, 3 and 4 starts, and its profile ~80 more.
+// theta; graded: the homogeneous fit, then its search and the profile of its
+// extras, about 28 s of one core per extra parameter).  Linear in the extras'
+// count, as the paper preset's stages at 100 packings, 5 theta, 10 angles,
+// 3 axis starts measured (wall, 2 cores; model 28 n x 1.9 x 10 x 5/3):
+//   1 extra  (GG linear, anisotropy; RL linear, anisotropy): 1518, 787, 384, 1062 s, mean 938 (model 887);
+//   2 extras (GG linear-rotation, linear-anisotropy; RL the same): 2713, 1910, 1477, 789 s, mean 1722 (model 1773).
+// The square of the count, the model before, gave 3547 s for two.  Three
+// extras are extrapolated.  Each axis start beyond the first adds about 0.45
+// of a one-start fit (its search; the profile is made once): linear at GG
+// 9 deg, 100 packings, took about 170, 340 and 524 FE solves with 1, 3 and 4
+// starts, and its profile ~80 more.
 double fit_seconds(const std::string& model, const std::string& grading, const StudyParameters& p) {
   const GradingCatalogEntry* family = grading_catalog_entry(grading);
   const double n_extra = family ? double(family->n_extra) : 1.0;
-  const double graded = 28 * n_extra * n_extra * (1 + 0.45 * (p.fit_axis_starts - 1));
+  const double graded = 28 * n_extra * (1 + 0.45 * (p.fit_axis_starts - 1));
   const double per = model == "fem" ? 40 : model == "spectral" ? 0.5 : model == "graded" ? graded : 0.7;
   return per * double(p.theta.size()) / 3.0;
 }
