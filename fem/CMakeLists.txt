@@ -11,7 +11,8 @@ add_library(granular_io
   io/src/plot.cpp
   io/src/progress.cpp
   io/src/header_lines.cpp
-  io/src/table.cpp)
+  io/src/table.cpp
+  io/src/csv_table.cpp)
 target_include_directories(granular_io PUBLIC io/include)
 # The version every output header names: git describe of the source tree at build time.
 set(granular_version_header "${CMAKE_CURRENT_BINARY_DIR}/generated/granular_io_version.hpp")
@@ -31,6 +32,7 @@ target_compile_definitions(granular_io PRIVATE
 add_library(fem_models
   models/src/orthotropic.cpp
   models/src/graded_material.cpp
+  models/src/height_profile.cpp
   models/src/layer_model.cpp
   models/src/lekhnitskii.cpp
   models/src/halfspace.cpp

@@ -16,6 +16,7 @@ add_library(fit_core
   src/fit_models.cpp
   src/least_squares.cpp
   src/graded_fit.cpp
+  src/measured_profile.cpp
   src/graded_report.cpp)
 target_include_directories(fit_core PUBLIC include)
 target_link_libraries(fit_core PUBLIC fit_catalog fem_models ${NLOPT_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)

@@ -6,6 +6,7 @@
 #include "fit_core/fit_models.hpp"
 #include "fit_core/fit_report.hpp"
 #include "fit_core/graded_report.hpp"
+#include "fit_core/measured_profile.hpp"
 #include "granular_io/plot.hpp"
 #include "granular_io/progress.hpp"
 
@@ -40,6 +41,7 @@ struct Settings {
   std::string model;
   std::string json, plot, profiles_out, table;
   std::string grading = "surface", residuals;  // --model graded
+  std::string height_profile, profile_quantity = "mobilisation";  // --grading measured
   bool scan = false, independent_noise = false, quiet = false, model_given = false;
   bool profile = false;  // --model graded: chi2 profiles of the grading's parameters
   std::optional<double> load_depth_over_h;  // --load-depth-over-h: instead of the headers'
@@ -187,12 +189,20 @@ void plot_fit(const std::string& png, const FitRun& run, const std::vector<std::
   run_plot_script("fem/io/scripts/plot_profiles.py", args);
 }
 
+// --grading measured: the quantity by height of the data's preparation and alpha; nullptr otherwise.
+std::shared_ptr<const HeightProfile> measured_profile_of(const ProfileSet& data, const Settings& s) {
+  if (s.height_profile.empty()) return nullptr;
+  return read_micro_height_profile(s.height_profile, data.preparation(), data.alpha_deg(), s.profile_quantity,
+                                   data.profiles().front().header.number("h_over_d"));
+}
+
 // The homogeneous fit, then the grading's fit from its optimum, both printed.
 GradedRun graded_run(const ProfileSet& data, const Settings& s, const std::string& command) {
   FitRun inputs;
   report_inputs(data, inputs);
   const FitOptions options = fit_options(s);
-  GradedRun run = fit_graded_layer(data, GradingFamily::named(s.grading), options, {s.axis_starts, s.profile});
+  GradedRun run = fit_graded_layer(data, GradingFamily::named(s.grading, measured_profile_of(data, s)), options,
+                                   {s.axis_starts, s.profile});
   run.homogeneous.sum_rules = inputs.sum_rules;
   describe_run(run.homogeneous, data, options, s, command);
   print_table(std::cout, run.homogeneous);
@@ -304,6 +314,7 @@ int fit_scan(const std::vector<std::string>& arguments, const Settings& s, const
   for (const auto& folder : folders) {
     sets.push_back(ProfileSet::load({folder.string()}, s.load_depth_over_h));
     model_for(sets.back(), s);
+    measured_profile_of(sets.back(), s);
   }
   ProgressOptions quiet;
   quiet.quiet = s.quiet;
@@ -359,7 +370,13 @@ int main(int argc, char** argv) {
                "linearly with height), linear-rotation (surface_ratio, surface_rotation_deg), anisotropy "
                "(surface_anisotropy_ratio: ln(E1/E2) scaling linearly with height), linear-anisotropy "
                "(surface_ratio, surface_anisotropy_ratio) or skin (delta, skin_anisotropy_ratio, skin_rotation_deg: "
-               "a top layer of its own anisotropy and axis)", s.grading);
+               "a top layer of its own anisotropy and axis) or measured (measured_exponent: the moduli as a power "
+               "of a quantity measured by height, --height-profile)", s.grading);
+    cli.option("height-profile",
+               "--grading measured: dem-layer micro's micro_profiles.csv holding the quantity by height of each "
+               "input's preparation and alpha", s.height_profile);
+    cli.option("profile-quantity", "--grading measured: the quantity of --height-profile the moduli follow "
+               "(mobilisation, Z, phi, ...)", s.profile_quantity);
     cli.flag("profile",
              "--model graded: also profile chi2 along each grading parameter (the others refitted at each value) for "
              "its interval, where chi2 rises by one stated error's worth; about as many FE solves again",
@@ -392,14 +409,21 @@ int main(int argc, char** argv) {
     }
     if (s.model != "spectral" && s.model != "fem" && s.model != "spectral+fem" && s.model != "graded")
       throw UsageError("--model must be spectral, fem, spectral+fem or graded, got '" + s.model + "'");
-    if (s.model != "graded" && (cli.given("grading") || cli.given("residuals") || cli.given("axis-starts") || s.profile))
-      throw UsageError("--grading, --residuals, --axis-starts and --profile are for --model graded");
+    if (s.model != "graded" && (cli.given("grading") || cli.given("residuals") || cli.given("axis-starts") || s.profile ||
+                                cli.given("height-profile") || cli.given("profile-quantity")))
+      throw UsageError("--grading, --residuals, --axis-starts, --profile, --height-profile and --profile-quantity are for "
+                       "--model graded");
     if (s.axis_starts < 1) throw UsageError("--axis-starts must be >= 1, got " + std::to_string(s.axis_starts));
     if (s.model == "graded") {
       const auto names = GradingFamily::names();
       if (std::find(names.begin(), names.end(), s.grading) == names.end())
         throw UsageError("--grading must be " + GradingFamily::names_text() + ", got '" + s.grading + "'");
       if (s.scan && !s.residuals.empty()) throw UsageError("--residuals is for one alpha (no --scan)");
+      const bool follows = grading_catalog_entry(s.grading)->follows_profile;
+      if (follows && s.height_profile.empty())
+        throw UsageError("--grading " + s.grading + " follows a measured profile: give --height-profile");
+      if (!follows && (cli.given("height-profile") || cli.given("profile-quantity")))
+        throw UsageError("--height-profile and --profile-quantity are for --grading measured");
     }
     if ((s.model == "fem" || s.model == "spectral+fem" || s.model == "graded") && !fe_model_available())
       throw UsageError("--model " + s.model + " needs the deal.II build (this orthofit has the spectral model only)");

@@ -15,9 +15,16 @@ namespace granular {
 
 // ---------------------------------------------------------------- GradingFamily
 
-GradingFamily GradingFamily::named(const std::string& name) {
+GradingFamily GradingFamily::named(const std::string& name, std::shared_ptr<const HeightProfile> measured) {
+  const GradingCatalogEntry* entry = grading_catalog_entry(name);
+  if (!entry) throw std::invalid_argument("unknown grading '" + name + "' (" + names_text() + ")");
+  if (entry->follows_profile && !measured)
+    throw std::invalid_argument("grading '" + name + "' follows a measured height profile, and none was given");
+  if (!entry->follows_profile && measured)
+    throw std::invalid_argument("grading '" + name + "' takes no height profile");
   GradingFamily f;
   f.name_ = name;
+  f.measured_ = std::move(measured);
   // Starts: the DEM surface rows with few contacts are ~2 d = 0.1 h thick.
   const Extra delta{"delta", Range::unit, {0.05, 0.1, 0.2}}, stiffness{"stiffness", Range::positive, {0.3, 0.7}};
   const Extra ratio{"surface_ratio", Range::ratio, {0.3, 0.6, 0.9}};
@@ -34,7 +41,10 @@ GradingFamily GradingFamily::named(const std::string& name) {
   else if (name == "skin")
     f.extras_ = {{"delta", Range::unit, {0.1, 0.2}}, {"skin_anisotropy_ratio", Range::free, {0.5, 1.5, 2.5}},
                  {"skin_rotation_deg", Range::angle, {-20, 0, 20}}};
-  else throw std::invalid_argument("unknown grading '" + name + "' (" + names_text() + ")");
+  // The DEM's mobilisation varies by about 15 % about its mean: exponents of
+  // order 1 change the moduli by as much.
+  else if (name == "measured") f.extras_ = {{"measured_exponent", Range::free, {-2, -0.5, 0.5, 2}}};
+  else throw std::logic_error("grading '" + name + "' is in the catalog but not made here");
   return f;
 }
 
@@ -69,6 +79,7 @@ GradedMaterial GradingFamily::material(const OrthotropicMaterial& bulk, const st
   if (name_ == "anisotropy") return GradedMaterial::graded_anisotropy(GradedMaterial::homogeneous(bulk), x[0]);
   if (name_ == "linear-anisotropy") return GradedMaterial::graded_anisotropy(linear_grading(bulk, x[0]), x[1]);
   if (name_ == "skin") return GradedMaterial::surface_skin(bulk, x[0], x[1], x[2]);
+  if (name_ == "measured") return GradedMaterial::following_profile(bulk, *measured_, x[0]);
   return GradedMaterial::surface_layer(bulk, x[0], x[1], name_ == "surface-shear" ? x[2] : 1.0);
 }
 

@@ -13,6 +13,8 @@
 namespace granular {
 
 namespace {
+
+constexpr int moduli_heights = 200;  // GradedRun::moduli_by_height: the optimum at n/h = k / 200
 using json = nlohmann::ordered_json;
 
 json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
@@ -60,6 +62,7 @@ GradedRun fit_graded_layer(const ProfileSet& data, const GradingFamily& family, 
   const GradedMaterial optimum = graded.material(run.graded.parameters);
   run.graded_residuals = fem.residuals(optimum);
   run.fitted = fem.model_profiles(optimum);
+  for (int k = 0; k <= moduli_heights; ++k) run.moduli_by_height.push_back(optimum.at(double(k) / moduli_heights));
   for (Profile& p : run.fitted) {
     p.header.set("source", "fem");
     p.header.set("grading", optimum.describe());
@@ -189,13 +192,11 @@ void write_graded_json(std::ostream& out, const ProfileSet& data, const GradedRu
                          {"chi2_per_point_nn_graded", s.graded_nn}, {"chi2_per_point_tn_graded", s.graded_tn}});
   j["residuals_per_theta"] = per_theta;
   // The fitted moduli versus the height (to compare with micro_profiles.csv).
-  const GradedMaterial optimum = GradedFit(GradingFamily::named(g.family)).material(g.parameters);
   json profile = {{"n_over_h", json::array()}, {"E1", json::array()}, {"E2", json::array()}, {"G", json::array()},
                   {"nu21", json::array()}, {"tau_deg", json::array()}};
-  for (int i = 0; i <= 200; ++i) {
-    const double n = i / 200.0;
-    const DepthModuli m = optimum.at(n);
-    profile["n_over_h"].push_back(n);
+  for (std::size_t i = 0; i < run.moduli_by_height.size(); ++i) {
+    const DepthModuli& m = run.moduli_by_height[i];
+    profile["n_over_h"].push_back(double(i) / moduli_heights);
     profile["E1"].push_back(m.E1);
     profile["E2"].push_back(m.E2);
     profile["G"].push_back(m.G);

@@ -17,7 +17,6 @@ add_library(granular_study
   src/subprocess.cpp
   src/study_runner.cpp
   src/study_report.cpp
-  src/study_table.cpp
   src/folder_lock.cpp)
 target_include_directories(granular_study PUBLIC include)
 deal_ii_setup_target(granular_study)

@@ -12,6 +12,7 @@ add_executable(test_fit
   test_fe_polish.cpp
   test_cli.cpp
   test_graded_fit.cpp
+  test_measured_profile.cpp
   test_load_part_fit.cpp
   test_buried_load_fit.cpp)
 target_link_libraries(test_fit PRIVATE fit_core GTest::gtest nlohmann_json::nlohmann_json)
@@ -91,8 +92,20 @@ fit_cli_test(fit_cli_graded_scan_no_residuals EXIT 2 ONE_LINE_ERROR
 fit_cli_test(fit_cli_graded_no_axis_start EXIT 2 ONE_LINE_ERROR OUTPUT "orthofit: error: --axis-starts must be >= 1, got 0"
              COMMAND $<TARGET_FILE:orthofit> ${fit_data}/GG_alpha10 --model graded --grading linear --axis-starts 0)
 fit_cli_test(fit_cli_grading_needs_graded EXIT 2 ONE_LINE_ERROR
-             OUTPUT "orthofit: error: --grading, --residuals, --axis-starts and --profile are for --model graded"
+             OUTPUT "orthofit: error: --grading, --residuals, --axis-starts, --profile, --height-profile and --profile-quantity are for --model graded"
              COMMAND $<TARGET_FILE:orthofit> ${fit_data}/GG_alpha10 --model spectral --grading power)
+# The family that follows a measured profile needs one, and no other takes one.
+fit_cli_test(fit_cli_measured_needs_profile EXIT 2 ONE_LINE_ERROR
+             OUTPUT "orthofit: error: --grading measured follows a measured profile: give --height-profile"
+             COMMAND $<TARGET_FILE:orthofit> ${fit_data}/GG_alpha10 --model graded --grading measured)
+fit_cli_test(fit_cli_profile_needs_measured EXIT 2 ONE_LINE_ERROR
+             OUTPUT "orthofit: error: --height-profile and --profile-quantity are for --grading measured"
+             COMMAND $<TARGET_FILE:orthofit> ${fit_data}/GG_alpha10 --model graded --grading linear --height-profile x.csv)
+# Every folder's profile is read before the first fit: a missing file stops the scan at once, with no table.
+fit_cli_test(fit_cli_measured_missing_file EXIT 1 ONE_LINE_ERROR OUTPUT "orthofit: error: cannot open table '.*absent.csv'"
+             ABSENT ${out}/measured
+             COMMAND $<TARGET_FILE:orthofit> --scan ${fit_data}/GG_scan --model graded --grading measured
+                     --height-profile ${out}/absent.csv --table ${out}/measured/scan.csv)
 
 if(TARGET crosscheck_core)
   include(crosscheck.cmake)

@@ -235,6 +235,38 @@ TEST_F(Cli, OrthofitRefusesProfilesOfDifferentLoadDepths) {
 // correlations of r with the bulk are the JSON's, and those of a covariance
 // (|corr| <= 1, Cauchy-Schwarz).  --profile adds r's profile interval, which
 // holds r and stays in (0, 1], to the table and the JSON alike.
+// --grading measured on one alpha: the rows of its preparation and alpha
+// are read from the micro profiles (the other angle's ignored), each bin at
+// its centre over the data's h_over_d (23 here), and the JSON's moduli by
+// height are the bulk's times (x(n) / <x>)^k.  The synthetic layer is
+// homogeneous: the exponent is 0 within 3.5 of its errors.
+TEST_F(Cli, OrthofitFollowsTheMeasuredProfileOfTheDatasAlpha) {
+  const fs::path data = dir_ / "a", micro = dir_ / "micro_profiles.csv", json_path = dir_ / "measured.json";
+  ASSERT_EQ(run(std::string(MAKE_SYNTHETIC_EXE) + " --out " + data.string() +
+                " --alpha 10 --seed 3 --theta -60,60 --G-over-E1 0.3 --E2-over-E1 0.6 --nu21 0.3 --tau 20")
+                .exit_code, 0);
+  std::ofstream(micro) << "# kind: micro-profiles\npreparation,alpha_deg,y_lo_over_d,y_hi_over_d,quantity,mean,err\n"
+                          "GG,0,0,11.5,mobilisation,0.9,0.01\nGG,0,11.5,23,mobilisation,0.1,0.01\n"
+                          "GG,10,0,11.5,mobilisation,0.4,0.01\nGG,10,11.5,23,mobilisation,0.2,0.01\n";
+  const CommandResult r = run(std::string(ORTHOFIT_EXE) + " " + data.string() +
+                              " --model graded --grading measured --height-profile " + micro.string() +
+                              " --axis-starts 1 --quiet --json " + json_path.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  std::ifstream jin(json_path);
+  const nlohmann::json j = nlohmann::json::parse(jin);
+  EXPECT_EQ(j["grading_family"], "measured");
+  ASSERT_EQ(j["parameter_order"][4], "measured_exponent");
+  EXPECT_NE(j["grading"].get<std::string>().find("mobilisation of GG at alpha 10 deg"), std::string::npos) << j["grading"];
+  const double k = j["measured_exponent"].get<double>(), k_err = j["measured_exponent_err"].get<double>();
+  EXPECT_LT(std::abs(k), 3.5 * k_err) << k << " +- " << k_err;
+  // x = 0.4 up to n = 0.25, 0.2 from n = 0.75, linear between: mean 0.3.
+  const auto& E1 = j["moduli_profile"]["E1"];
+  ASSERT_EQ(E1.size(), 201u);
+  EXPECT_NEAR(E1[0].get<double>(), std::pow(0.4 / 0.3, k), 1e-12);
+  EXPECT_NEAR(E1[100].get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(E1[200].get<double>(), std::pow(0.2 / 0.3, k), 1e-12);
+}
+
 TEST_F(Cli, OrthofitScansGradedFitsOneRowPerAlpha) {
   const fs::path scan = dir_ / "scan";
   const std::string truth = " --theta -60,60 --G-over-E1 0.3 --E2-over-E1 0.6 --nu21 0.3 --tau 20";

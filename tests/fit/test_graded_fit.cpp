@@ -19,9 +19,25 @@
 
 using namespace granular;
 
+namespace {
+// The mobilisation by height of the study's GG 16.5 deg layer (bins of 3 d,
+// h = 22.75 d; data/dem/fabric_by_height/GG/micro_profiles.csv, rounded).
+std::shared_ptr<const HeightProfile> measured_mobilisation() {
+  std::vector<double> heights;
+  for (int b = 0; b < 8; ++b) heights.push_back((1.5 + 3 * b) / 22.75);
+  return std::make_shared<const HeightProfile>("mobilisation", heights,
+                                               std::vector<double>{0.375, 0.344, 0.336, 0.324, 0.306, 0.280, 0.260, 0.257});
+}
+
+// Families that follow a measured profile are made with one, the others without.
+GradingFamily family_named(const std::string& name) {
+  return GradingFamily::named(name, grading_catalog_entry(name)->follows_profile ? measured_mobilisation() : nullptr);
+}
+}  // namespace
+
 TEST(GradingFamily, SearchCoordinatesRoundTripAndStayInRange) {
   for (const std::string& name : GradingFamily::names()) {
-    const GradingFamily f = GradingFamily::named(name);
+    const GradingFamily f = family_named(name);
     ASSERT_GE(f.n_extra(), 1u) << name;
     for (const auto& start : f.start_grid())
       for (std::size_t i = 0; i < f.n_extra(); ++i)
@@ -38,9 +54,15 @@ TEST(GradingFamily, SearchCoordinatesRoundTripAndStayInRange) {
   // The catalog that the study reads holds every family with its size.
   ASSERT_EQ(GradingFamily::names().size(), grading_catalog.size());
   for (const GradingCatalogEntry& e : grading_catalog)
-    EXPECT_EQ(GradingFamily::named(std::string(e.name)).n_extra(), e.n_extra) << e.name;
+    EXPECT_EQ(family_named(std::string(e.name)).n_extra(), e.n_extra) << e.name;
   EXPECT_EQ(grading_catalog_entry("base"), nullptr);
-  EXPECT_EQ(grading_names_joined("|"), "surface|surface-shear|power|linear|rotation|linear-rotation|anisotropy|linear-anisotropy|skin");
+  EXPECT_EQ(grading_names_joined("|"), "surface|surface-shear|power|linear|rotation|linear-rotation|anisotropy|linear-anisotropy|skin|measured");
+  EXPECT_EQ(grading_names_joined("|", false), "surface|surface-shear|power|linear|rotation|linear-rotation|anisotropy|linear-anisotropy|skin");
+  // The profile goes with the family that follows it, and with no other.
+  EXPECT_THROW(GradingFamily::named("measured"), std::invalid_argument);
+  EXPECT_THROW(GradingFamily::named("linear", measured_mobilisation()), std::invalid_argument);
+  EXPECT_EQ(family_named("measured").material({0.3, 0.6, 0.3, 20}, {-2.0}).describe(),
+            GradedMaterial::following_profile({0.3, 0.6, 0.3, 20}, *measured_mobilisation(), -2.0).describe());
   // A search that drives r to 1 in floating point has reached the linear
   // family's limit, the homogeneous layer (it threw, as a power law of d0 = inf).
   const GradingFamily linear = GradingFamily::named("linear");
@@ -218,7 +240,7 @@ namespace {
 
 // The graded fit of `family` from the layer's homogeneous optimum, printed.
 GradedFitResult fit_family(SyntheticLayer& layer, const std::string& family) {
-  const GradedFitResult g = GradedFit(GradingFamily::named(family)).fit(layer.fem, layer.homogeneous.material);
+  const GradedFitResult g = GradedFit(family_named(family)).fit(layer.fem, layer.homogeneous.material);
   std::printf("[ figures  ] %s: homogeneous chi2 %.1f, graded %.1f;", family.c_str(), layer.homogeneous.chi2, g.chi2);
   for (std::size_t a = 0; a < g.parameters.size(); ++a)
     std::printf(" %s %.4f +- %.4f", g.parameter_names[a].c_str(), g.parameters[a], g.errors[a]);
@@ -343,5 +365,24 @@ TEST(GradedFit, TheSofteningAndTheAnisotropyGradedTogetherAreToldApart) {
   for (std::size_t a = 0; a < truth.size(); ++a)
     EXPECT_LT(std::abs(g.parameters[a] - truth[a]), 3.5 * g.errors[a]) << g.parameter_names[a];
   for (const char* one : {"linear", "anisotropy"}) EXPECT_LE(g.chi2, fit_family(layer, one).chi2 * (1 + 1e-6)) << one;
+}
+
+// A layer whose moduli follow the DEM's measured mobilisation as its power
+// -2 (0.68 times the bulk's at the base, 1.45 times at the surface; noise a
+// third of the usual): 'measured' recovers the five parameters within 3.5
+// stated sigma, and the homogeneous layer lies more than 3 stated errors away.
+// Measured (seed 17): exponent -2.24 +- 0.27; chi2 1017.8 against 1489.3
+// homogeneous, a rise of 471.5 where one error's is 17.3.
+TEST(GradedFit, RecoversModuliThatFollowAMeasuredProfile) {
+  const OrthotropicMaterial bulk{0.3, 0.6, 0.3, 20};
+  SyntheticLayer layer(GradedMaterial::following_profile(bulk, *measured_mobilisation(), -2.0), 0.05, 17);
+  const GradedFitResult g = fit_family(layer, "measured");
+  const std::vector<double> truth{0.3, 0.6, 0.3, 20, -2.0};
+  ASSERT_EQ(g.parameter_names[4], "measured_exponent");
+  for (std::size_t a = 0; a < truth.size(); ++a)
+    EXPECT_LT(std::abs(g.parameters[a] - truth[a]), 3.5 * g.errors[a]) << g.parameter_names[a];
+  std::printf("[ figures  ] chi2 rise to the homogeneous layer %.1f, one error's rise %.2f\n",
+              layer.homogeneous.chi2 - g.chi2, g.profile_threshold[4]);
+  EXPECT_GT(layer.homogeneous.chi2 - g.chi2, 9 * g.profile_threshold[4]);
 }
 #endif

@@ -12,6 +12,8 @@
 #include <map>
 
 using namespace granular::study;
+using granular::CsvTable;
+using granular::read_csv_table;
 using study_test::read_file;
 using study_test::ScratchDir;
 using study_test::write_file;
@@ -84,7 +86,7 @@ end
   const StudyParameters p = read_parameters(dir.file("out/study.prm"));
   std::string table;
   for (const auto& e : fs::directory_iterator(dir.file("out/fits"))) table = e.path().string() + "/scan.csv";
-  const Table t = read_table(table);
+  const CsvTable t = read_csv_table(table);
   ASSERT_EQ(t.rows.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_GT(t.number(i, "G_over_E1"), 0);
@@ -100,7 +102,7 @@ end
   // The refine step reached dem-layer critical: its CSV names it.
   std::string scan;
   for (const auto& e : fs::directory_iterator(dir.file("out/critical"))) scan = e.path().string() + "/scan.csv";
-  const Table c = read_table(scan);
+  const CsvTable c = read_csv_table(scan);
   EXPECT_EQ(c.header.at("refine_step_deg"), "10");
   EXPECT_EQ(c.header.at("coarse_alpha_deg"), "10:30:20");
   EXPECT_EQ(c.rows.size(), c.header.count("bracket_deg") ? 3u : 2u);
@@ -187,7 +189,7 @@ end
   EXPECT_NE(sixth.find("1 stages run, 8 already done"), std::string::npos) << sixth;
   std::string jackknife;
   for (const auto& e : fs::directory_iterator(dir.file("out/jackknife"))) jackknife = e.path().string() + "/jackknife.csv";
-  const Table j = read_table(jackknife);
+  const CsvTable j = read_csv_table(jackknife);
   ASSERT_EQ(j.rows.size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(j.number(i, "sets"), 3);

@@ -68,20 +68,36 @@ GradedMaterial GradedMaterial::surface_layer(const OrthotropicMaterial& bulk, do
   return g;
 }
 
+namespace {
+// m with E1, E2 and G times `factor` (its ratios, nu21 and tau kept).
+DepthModuli stiffer(DepthModuli m, double factor) {
+  m.E1 *= factor;
+  m.E2 *= factor;
+  m.G *= factor;
+  return m;
+}
+}  // namespace
+
 GradedMaterial GradedMaterial::power_law(const OrthotropicMaterial& bulk, double exponent, double d0) {
   if (!(d0 > 0) || !std::isfinite(exponent)) throw std::invalid_argument("power law: d0 must be > 0, exponent finite");
   const DepthModuli b = DepthModuli::of(bulk);
   auto at = [b, exponent, d0](double n) {
-    const double f = std::pow((1.0 - n + d0) / (1.0 + d0), exponent);
-    DepthModuli m = b;
-    m.E1 *= f;
-    m.E2 *= f;
-    m.G *= f;
-    return m;
+    return stiffer(b, std::pow((1.0 - n + d0) / (1.0 + d0), exponent));
   };
   return GradedMaterial(at, {},
                         "power law exponent=" + format_double(exponent) + " d0=" + format_double(d0) + " on " +
                             bulk.describe());
+}
+
+GradedMaterial GradedMaterial::following_profile(const OrthotropicMaterial& bulk, const HeightProfile& x,
+                                                 double exponent) {
+  if (!std::isfinite(exponent)) throw std::invalid_argument("grading following a profile: the exponent must be finite");
+  const DepthModuli b = DepthModuli::of(bulk);
+  auto at = [b, x, mean = x.layer_mean(), exponent](double n) {
+    return stiffer(b, std::pow(x.at(n) / mean, exponent));
+  };
+  return GradedMaterial(at, {},
+                        "moduli as (" + x.describe() + " / mean)^" + format_double(exponent) + " on " + bulk.describe());
 }
 
 namespace {

@@ -9,6 +9,7 @@
 #include "fit_core/misfit.hpp"
 #include "fit_core/orthotropic_fit.hpp"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,8 +28,11 @@ public:
   //                   the stiffness and the anisotropy graded apart)
   //   skin:           delta, skin_anisotropy_ratio, skin_rotation_deg (surface_skin: a top layer
   //                   of its own anisotropy and axis)
-  // The names are grading_catalog's.  Throws std::invalid_argument for another name.
-  static GradingFamily named(const std::string& name);
+  //   measured:       measured_exponent (following_profile: the moduli as a power of a quantity
+  //                   measured by height, `measured`, which this family alone takes)
+  // The names are grading_catalog's.  Throws std::invalid_argument for another
+  // name, for measured without a profile and for a profile given to another.
+  static GradingFamily named(const std::string& name, std::shared_ptr<const HeightProfile> measured = nullptr);
   static std::vector<std::string> names();
   static std::string names_text();  // "surface, ..., or linear-rotation", for messages
 
@@ -64,6 +68,7 @@ private:
   };
   std::string name_;
   std::vector<Extra> extras_;
+  std::shared_ptr<const HeightProfile> measured_;
 };
 
 // chi2 along one extra parameter, every other parameter refitted at each

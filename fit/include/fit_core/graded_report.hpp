@@ -21,6 +21,7 @@ struct GradedRun {
   std::vector<double> homogeneous_residuals, graded_residuals;
   std::vector<Profile> fitted;  // the graded model profiles, one per input
   std::vector<ExtraProfile> profiles;  // of each extra parameter, when asked for
+  std::vector<DepthModuli> moduli_by_height;  // the graded optimum at n/h = k / 200, k = 0 .. 200
 };
 
 struct GradedSearch {

@@ -13,9 +13,10 @@ namespace granular {
 struct GradingCatalogEntry {
   std::string_view name;
   std::size_t n_extra;  // parameters beside the bulk's four
+  bool follows_profile = false;  // needs a measured height profile (GradingFamily::named)
 };
 
-inline constexpr std::array<GradingCatalogEntry, 9> grading_catalog{{
+inline constexpr std::array<GradingCatalogEntry, 10> grading_catalog{{
     {"surface", 2},
     {"surface-shear", 3},
     {"power", 2},
@@ -25,6 +26,7 @@ inline constexpr std::array<GradingCatalogEntry, 9> grading_catalog{{
     {"anisotropy", 1},
     {"linear-anisotropy", 2},
     {"skin", 3},
+    {"measured", 1, true},
 }};
 
 // The entry of `name`; nullptr for a name not in the catalog.
@@ -34,10 +36,12 @@ inline const GradingCatalogEntry* grading_catalog_entry(std::string_view name) {
   return nullptr;
 }
 
-// The names joined by `separator` ("|" for a deal.II Patterns::Selection).
-inline std::string grading_names_joined(std::string_view separator) {
+// The names joined by `separator` ("|" for a deal.II Patterns::Selection);
+// without those that follow a measured profile when `with_followers` is false.
+inline std::string grading_names_joined(std::string_view separator, bool with_followers = true) {
   std::string text;
-  for (const GradingCatalogEntry& e : grading_catalog) text += (text.empty() ? "" : std::string(separator)) + std::string(e.name);
+  for (const GradingCatalogEntry& e : grading_catalog)
+    if (with_followers || !e.follows_profile) text += (text.empty() ? "" : std::string(separator)) + std::string(e.name);
   return text;
 }
 

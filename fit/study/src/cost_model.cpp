@@ -1,9 +1,9 @@
 #include "granular_study/cost_model.hpp"
 
-#include "granular_study/study_table.hpp"
 #include "fit_core/grading_catalog.hpp"
 
 #include "granular_io/atomic_file.hpp"
+#include "granular_io/csv_table.hpp"
 #include "granular_io/command_line.hpp"
 
 #include <algorithm>
@@ -141,7 +141,7 @@ CostModel::CostModel(const StudyPlan& plan, const StudyParameters& p, const Stud
   for (const Stage& s : plan.stages) {
     if (s.kind != StageKind::modes) continue;
     for (const std::string& part : folder.part_tables(s)) {
-      const Table t = read_table(part);
+      const CsvTable t = read_csv_table(part);
       for (std::size_t i = 0; i < t.rows.size(); ++i) {
         const double wall = t.number(i, "seconds") + t.number(i, "response_seconds");
         if (std::isfinite(wall)) modes_ratio.push_back(wall / modes_seconds(p.grains));

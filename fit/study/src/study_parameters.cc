@@ -110,11 +110,12 @@ void declare(ParameterHandler& prm, const StudyParameters& p) {
                     "of record), spectral, fem, graded (spectral+fem, then the moduli graded in depth by 'grading', "
                     "FE). The first one is the report's, and the only one with a jackknife.");
   prm.declare_entry("grading", join(p.fit_gradings),
-                    Patterns::List(Patterns::Selection(grading_names_joined("|")), 1),
+                    Patterns::List(Patterns::Selection(grading_names_joined("|", false)), 1),
                     "The graded model's families (orthofit --grading), a graded fit each: linear (moduli r + (1 - r) "
                     "depth, r at the surface), power, surface, surface-shear, rotation (the axis tau turning "
-                    "linearly with height), linear-rotation (both), anisotropy (ln(E1/E2) scaling linearly with height) "
-                    "(fit/README.md). Part of the graded fits' keys only.");
+                    "linearly with height), linear-rotation (both), anisotropy (ln(E1/E2) scaling linearly with height), "
+                    "linear-anisotropy, skin (fit/README.md). Part of the graded fits' keys only. 'measured' follows "
+                    "a micro profile by height and is orthofit's alone (--height-profile).");
   prm.declare_entry("axis starts", std::to_string(p.fit_axis_starts), Patterns::Integer(1),
                     "Searches of each graded fit, from the homogeneous optimum with its axis turned by k 180/N deg "
                     "(orthofit --axis-starts): one start stopped in another valley of tau on paper_mu0.5 GG at 9 deg "

@@ -59,17 +59,17 @@ MeanError mean_error(const std::vector<double>& v) {
 
 // The done stages' tables.
 struct Results {
-  std::map<std::string, Table> critical;                         // preparation
-  std::map<std::pair<std::string, std::string>, Table> fits;     // (preparation, Stage::fit_name)
-  std::map<std::pair<std::string, double>, Table> micro;         // (preparation, alpha)
+  std::map<std::string, CsvTable> critical;                         // preparation
+  std::map<std::pair<std::string, std::string>, CsvTable> fits;     // (preparation, Stage::fit_name)
+  std::map<std::pair<std::string, double>, CsvTable> micro;         // (preparation, alpha)
   std::map<std::pair<std::string, double>, MeanError> fabric_axis;  // (preparation, alpha), deg from n
-  std::map<std::pair<std::string, double>, Table> modes;         // (preparation, alpha)
+  std::map<std::pair<std::string, double>, CsvTable> modes;         // (preparation, alpha)
   std::map<std::pair<std::string, double>, std::string> modes_dir;
   std::map<std::pair<std::string, std::string>, std::string> fit_dir;  // (preparation, Stage::fit_name)
-  std::map<std::pair<std::string, std::string>, Table> jackknife;      // (preparation, model)
+  std::map<std::pair<std::string, std::string>, CsvTable> jackknife;      // (preparation, model)
   std::map<std::pair<std::string, std::string>, std::string> jackknife_dir;
   // The jackknife table of a fit, or nullptr.
-  const Table* jackknife_of(const std::pair<std::string, std::string>& fit) const {
+  const CsvTable* jackknife_of(const std::pair<std::string, std::string>& fit) const {
     const auto it = jackknife.find(fit);
     return it == jackknife.end() ? nullptr : &it->second;
   }
@@ -79,7 +79,7 @@ struct Results {
 // tau (dem-layer micro: P(a) = [1 + a2 cos 2(a - theta2) + ...] / 2 pi):
 // theta2 of each packing (micro_snapshots.csv) as a deviation, modulo 180
 // deg, from the axis of the ensemble's mean moments; mean and standard error.
-MeanError fabric_axis(const Table& summary, const Table& snapshots) {
+MeanError fabric_axis(const CsvTable& summary, const CsvTable& snapshots) {
   const double axis = 0.5 * std::atan2(summary.number(0, "mean_sin2"), summary.number(0, "mean_cos2")) * 180 / std::acos(-1.0);
   std::vector<double> deviation;
   for (std::size_t i = 0; i < snapshots.rows.size(); ++i) {
@@ -97,23 +97,23 @@ Results collect(const StudyPlan& plan, const StudyFolder& f) {
     if (!f.done(s) || file_exists(f.path(s) + "/" + StudyFolder::no_input_file)) continue;
     const std::string dir = f.path(s);
     switch (s.kind) {
-      case StageKind::critical: r.critical[s.preparation] = read_table(dir + "/scan.csv"); break;
+      case StageKind::critical: r.critical[s.preparation] = read_csv_table(dir + "/scan.csv"); break;
       case StageKind::fit:
-        r.fits[{s.preparation, s.fit_name()}] = read_table(dir + "/scan.csv");
+        r.fits[{s.preparation, s.fit_name()}] = read_csv_table(dir + "/scan.csv");
         r.fit_dir[{s.preparation, s.fit_name()}] = dir;
         break;
       case StageKind::micro: {
-        const Table& summary = r.micro[{s.preparation, s.alpha_deg}] = read_table(dir + "/micro_summary.csv");
+        const CsvTable& summary = r.micro[{s.preparation, s.alpha_deg}] = read_csv_table(dir + "/micro_summary.csv");
         if (file_exists(dir + "/micro_snapshots.csv"))
-          r.fabric_axis[{s.preparation, s.alpha_deg}] = fabric_axis(summary, read_table(dir + "/micro_snapshots.csv"));
+          r.fabric_axis[{s.preparation, s.alpha_deg}] = fabric_axis(summary, read_csv_table(dir + "/micro_snapshots.csv"));
         break;
       }
       case StageKind::modes:
-        r.modes[{s.preparation, s.alpha_deg}] = read_table(dir + "/modes_summary.csv");
+        r.modes[{s.preparation, s.alpha_deg}] = read_csv_table(dir + "/modes_summary.csv");
         r.modes_dir[{s.preparation, s.alpha_deg}] = dir;
         break;
       case StageKind::jackknife:
-        r.jackknife[{s.preparation, s.model}] = read_table(dir + "/jackknife.csv");
+        r.jackknife[{s.preparation, s.model}] = read_csv_table(dir + "/jackknife.csv");
         r.jackknife_dir[{s.preparation, s.model}] = dir;
         break;
       case StageKind::ensemble: break;
@@ -123,12 +123,12 @@ Results collect(const StudyPlan& plan, const StudyFolder& f) {
 }
 
 // alpha_c of a critical scan's table, NaN when it has none.
-double alpha_c_of(const Table& scan) { return number_in(scan.header, "alpha_c_deg"); }
+double alpha_c_of(const CsvTable& scan) { return number_in(scan.header, "alpha_c_deg"); }
 
 // The angle between two directions, deg, in [0, 90]: an axis is a direction modulo 180 deg.
 double axis_distance_deg(double a, double b) { return std::abs(a - b - 180 * std::round((a - b) / 180)); }
 
-MeanError modes_column(const Table& t, const std::string& column) {
+MeanError modes_column(const CsvTable& t, const std::string& column) {
   std::vector<double> v;
   for (std::size_t i = 0; i < t.rows.size(); ++i)
     if (std::isfinite(t.number(i, column)) && t.number(i, "n70") > 0) v.push_back(t.number(i, column));
@@ -179,7 +179,7 @@ std::string grading_description(const std::string& grading) {
   return "The layer's moduli vary with the height by the grading '" + grading + "' (fit/README.md, \"Graded fit\").";
 }
 
-std::vector<std::string> grading_columns(const Table& t) {
+std::vector<std::string> grading_columns(const CsvTable& t) {
   static const std::set<std::string> standard{"alpha_deg",  "preparation", "G_over_E1", "E2_over_E1", "nu21",
                                               "tau_deg",    "chi2_per_dof", "n_points", "model", "load_depth_over_h",
                                               "homogeneous_chi2_per_dof"};
@@ -194,7 +194,7 @@ std::vector<std::string> grading_columns(const Table& t) {
 
 // "0.97 (tau)": the bulk parameter most correlated with a grading parameter
 // in row i, and the correlation (columns corr_<extra>_<bulk>).
-std::string strongest_bulk_correlation(const Table& t, std::size_t i, const std::string& extra) {
+std::string strongest_bulk_correlation(const CsvTable& t, std::size_t i, const std::string& extra) {
   double strongest = nan_value;
   const char* name = "";
   for (const auto& [column, label] : bulk_parameters) {
@@ -209,7 +209,7 @@ std::string strongest_bulk_correlation(const Table& t, std::size_t i, const std:
 
 // "[0.470, 0.481]" (orthofit --profile), "open above" where chi2 did not rise
 // by one error's worth before the range's end or the profile's last point.
-std::string profile_interval(const Table& t, std::size_t i, const std::string& extra) {
+std::string profile_interval(const CsvTable& t, std::size_t i, const std::string& extra) {
   const double low = t.number(i, extra + "_profile_low"), high = t.number(i, extra + "_profile_high");
   if (!std::isfinite(low) || !std::isfinite(high)) return "n/a";
   const auto cell = t.rows[i].find(extra + "_profile_open");
@@ -221,7 +221,7 @@ std::string profile_interval(const Table& t, std::size_t i, const std::string& e
 // How far the homogeneous layer lies from a one-parameter grading's optimum,
 // in errors: sqrt(chi2 rise / the profile's threshold), the rise from the
 // two chi2/dof of row i (the profile of r ends at the homogeneous fit).
-std::string homogeneous_distance(const Table& t, std::size_t i, const std::string& extra) {
+std::string homogeneous_distance(const CsvTable& t, std::size_t i, const std::string& extra) {
   const double n = t.number(i, "n_points"), threshold = t.number(i, extra + "_profile_threshold");
   const double rise = t.number(i, "homogeneous_chi2_per_dof") * (n - 4) - t.number(i, "chi2_per_dof") * (n - 5);
   if (!std::isfinite(rise) || !(threshold > 0)) return "n/a";
@@ -239,7 +239,7 @@ std::string ordering_verdict(double excess, double error) {
 }
 
 // Rows of one preparation's fit table sorted by alpha.
-std::vector<std::size_t> by_alpha(const Table& t) {
+std::vector<std::size_t> by_alpha(const CsvTable& t) {
   std::vector<std::size_t> idx(t.rows.size());
   for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
   std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
@@ -255,7 +255,7 @@ struct FitError {
   double value = nan_value;
   bool jackknife = false;
 };
-FitError error_of(const Table& fit, std::size_t i, const std::string& column, const Table* jackknife) {
+FitError error_of(const CsvTable& fit, std::size_t i, const std::string& column, const CsvTable* jackknife) {
   if (jackknife)
     for (std::size_t k = 0; k < jackknife->rows.size(); ++k)
       if (jackknife->number(k, "alpha_deg") == fit.number(i, "alpha_deg")) {
@@ -271,7 +271,7 @@ struct Drop {
   MeanError ratio;
   bool jackknife = false;
 };
-Drop drop_ratio(const Table& t, const std::string& column, const Table* jackknife) {
+Drop drop_ratio(const CsvTable& t, const std::string& column, const CsvTable* jackknife) {
   Drop d;
   const auto idx = by_alpha(t);
   if (idx.size() < 2) return d;
@@ -340,7 +340,7 @@ std::vector<Comparison> compare_with_paper(const StudyParameters& p, const Study
   }
 
   // Volume fraction of GG layers at the smallest and largest static alpha.
-  std::vector<std::pair<double, const Table*>> gg;
+  std::vector<std::pair<double, const CsvTable*>> gg;
   for (const auto& [key, t] : r.micro)
     if (key.first == "GG") gg.push_back({key.second, &t});
   {
@@ -389,7 +389,7 @@ std::vector<Comparison> compare_with_paper(const StudyParameters& p, const Study
         out.push_back(c);
         continue;
       }
-      const Table& t = it->second;
+      const CsvTable& t = it->second;
       const auto idx = by_alpha(t);
       const Drop drop = drop_ratio(t, column, r.jackknife_of(it->first));
       const MeanError& ratio = drop.ratio;
@@ -432,7 +432,7 @@ std::vector<Comparison> compare_with_paper(const StudyParameters& p, const Study
     const auto it = r.fits.find({"GG", model});
     bool have = false;
     if (it != r.fits.end() && !it->second.rows.empty()) {
-      const Table& t = it->second;
+      const CsvTable& t = it->second;
       const std::size_t i = by_alpha(t).front();
       if (std::abs(t.number(i, "alpha_deg")) < 0.5) {
         have = true;
@@ -754,7 +754,7 @@ std::string write_report(const StudyParameters& p, const StudyPlan& plan, const 
         << "| study | preparation | alpha_c (deg) | alpha (deg) | G/E1 at the smallest alpha | G/E1 drop | "
            "E2/E1 at the smallest alpha | E2/E1 drop | tau at the smallest alpha (deg) |\n"
         << "|---|---|---|---|---|---|---|---|---|\n";
-      const auto value_at = [](const Table& t, std::size_t i, const std::string& column, const Table* jackknife) {
+      const auto value_at = [](const CsvTable& t, std::size_t i, const std::string& column, const CsvTable* jackknife) {
         return with_error(t.number(i, column), error_of(t, i, column, jackknife).value);
       };
       const auto rows = [&](const std::string& label, const std::string& fit_model, const Results& res) {

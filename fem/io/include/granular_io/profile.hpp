@@ -1,6 +1,6 @@
 // The stress-response profile: the one file format that the DEM writes, the
-// continuum models write, and the fit reads (fem/io/FORMATS.md).  This is the
-// only CSV reader/writer of the project.
+// continuum models write, and the fit reads (fem/io/FORMATS.md); its header
+// lines are the style of every table (table.hpp, csv_table.hpp).
 #pragma once
 
 #include <string>

@@ -6,6 +6,7 @@
 // points.
 #pragma once
 
+#include "fem_models/height_profile.hpp"
 #include "fem_models/layer_model.hpp"
 #include "fem_models/orthotropic.hpp"
 
@@ -63,6 +64,12 @@ public:
   // (data/README.md, "the contact fabric versus height").
   static GradedMaterial surface_skin(const OrthotropicMaterial& bulk, double delta, double anisotropy_ratio,
                                      double rotation_deg);
+  // `bulk` with E1, E2, G times (x(n) / <x>)^exponent, <x> the layer mean
+  // of the measured profile x: the stiffness follows a quantity measured in
+  // the DEM layer (e.g. the contacts' mobilisation: contacts near the
+  // Coulomb threshold slide under a response) as a power of it; the bulk is
+  // the layer where x is its mean, and exponent 0 the homogeneous layer.
+  static GradedMaterial following_profile(const OrthotropicMaterial& bulk, const HeightProfile& x, double exponent);
   // `base` with its orthotropic axis turned by surface_rotation_deg * n/h: tau
   // unchanged at the base, turned by surface_rotation_deg at the surface (the
   // fabric of the surface rows need not be the bulk's); `base` itself for 0.

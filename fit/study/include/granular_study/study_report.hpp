@@ -6,7 +6,7 @@
 #pragma once
 
 #include "granular_study/study_folder.hpp"
-#include "granular_study/study_table.hpp"
+#include "granular_io/csv_table.hpp"
 
 #include <map>
 #include <string>

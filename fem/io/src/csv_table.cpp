@@ -1,11 +1,11 @@
-#include "granular_study/study_table.hpp"
+#include "granular_io/csv_table.hpp"
 
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
-namespace granular::study {
+namespace granular {
 
 namespace {
 
@@ -35,14 +35,14 @@ double number_in(const std::map<std::string, std::string>& entries, const std::s
   }
 }
 
-double Table::number(std::size_t row, const std::string& column) const {
+double CsvTable::number(std::size_t row, const std::string& column) const {
   return row < rows.size() ? number_in(rows[row], column) : std::numeric_limits<double>::quiet_NaN();
 }
 
-Table read_table(const std::string& path) {
+CsvTable read_csv_table(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot open table '" + path + "'");
-  Table t;
+  CsvTable t;
   std::vector<std::string> columns;
   std::string line;
   while (std::getline(in, line)) {
@@ -69,4 +69,4 @@ Table read_table(const std::string& path) {
   return t;
 }
 
-}  // namespace granular::study
+}  // namespace granular
