@@ -265,27 +265,39 @@ def figure_graded(sources, figdir):
     extras = sorted({c for _, (_, t) in tables for c in (t[0] if t else {})
                      if c not in standard and not c.endswith("_err") and not c.startswith("corr_")
                      and "_profile_" not in c})
-    fig, axes = plt.subplots(1, 1 + len(extras), figsize=(5.5 * (1 + len(extras)), 4), constrained_layout=True,
-                             squeeze=False)
-    axes = axes[0]
+    # Panels two by two; one legend for the figure: every family's colour is
+    # the same in every panel, and each panel holds only some of them.
+    columns = min(2, 1 + len(extras))
+    panel_rows = -(-(1 + len(extras)) // columns)
+    fig = plt.figure(figsize=(6.5 * columns, 4.2 * panel_rows + 1.4), constrained_layout=True)
+    layout = fig.add_gridspec(panel_rows + 1, columns, height_ratios=[4.2] * panel_rows + [1.0])
+    axes = [fig.add_subplot(layout[i // columns, i % columns]) for i in range(1 + len(extras))]
+    legend_axis = fig.add_subplot(layout[panel_rows, :])
+    legend_axis.axis("off")
     homogeneous_drawn = set()
+    handles, labels = [], []
     for prep, (header, t) in tables:
         t = sorted(t, key=lambda r: num(r["alpha_deg"]))
         alpha = [num(r["alpha_deg"]) for r in t]
         label = f"{prep}, {header.get('grading', '?')}"
-        line, = axes[0].plot(alpha, [num(r["chi2_per_dof"]) for r in t], marker="s", label=f"{label} (graded)")
+        line, = axes[0].plot(alpha, [num(r["chi2_per_dof"]) for r in t], marker="s")
+        handles.append(line)
+        labels.append(label)
         if prep not in homogeneous_drawn:  # the same homogeneous fit beside every family of a preparation
             homogeneous_drawn.add(prep)
-            axes[0].plot(alpha, [num(r["homogeneous_chi2_per_dof"]) for r in t], marker="o", ls="--",
-                         color=line.get_color(), label=f"{prep}, homogeneous")
+            h, = axes[0].plot(alpha, [num(r["homogeneous_chi2_per_dof"]) for r in t], color="black",
+                              marker="o" if len(homogeneous_drawn) == 1 else "^", mfc="white",
+                              ls="--" if len(homogeneous_drawn) == 1 else "-.")
+            handles.append(h)
+            labels.append(f"{prep}, homogeneous")
         for ax, e in zip(axes[1:], extras):
             if not t or e not in t[0]:
                 continue  # another family's parameter
             ax.errorbar(alpha, [num(r[e]) for r in t], yerr=[num(r.get(e + "_err")) for r in t], marker="s",
-                        capsize=3, color=line.get_color(), label=f"{label}, stated error")
+                        capsize=3, color=line.get_color())
             if e + "_profile_low" in t[0]:
                 ax.fill_between(alpha, [num(r[e + "_profile_low"]) for r in t], [num(r[e + "_profile_high"]) for r in t],
-                                color=line.get_color(), alpha=0.2, lw=0, label=f"{label}, profile interval")
+                                color=line.get_color(), alpha=0.2, lw=0)
     axes[0].set_ylabel("chi2 / dof")
     axes[0].axhline(1, color="0.6", ls=":")
     units = {"surface_ratio": " r (surface / base moduli)", "surface_rotation_deg": " (surface - base axis)",
@@ -294,11 +306,13 @@ def figure_graded(sources, figdir):
     for ax, e in zip(axes[1:], extras):
         ax.set_ylabel(e + units.get(e, ""))
         if e in homogeneous_value:
-            ax.axhline(homogeneous_value[e], color="0.6", ls=":", label="homogeneous")
-    for ax in axes:
+            ax.axhline(homogeneous_value[e], color="0.6", ls=":")
+    for ax in axes[:1 + len(extras)]:
         ax.set_xlabel("alpha (deg)")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+    fig.suptitle("graded fits: bars the stated errors, bands the profile intervals, dotted the homogeneous layer",
+                 fontsize=10)
+    legend_axis.legend(handles, labels, loc="center", ncol=min(5, len(labels)), fontsize=8, frameon=False)
     save(fig, os.path.join(figdir, "fig3_graded.png"))
 
 
