@@ -189,11 +189,21 @@ void plot_fit(const std::string& png, const FitRun& run, const std::vector<std::
   run_plot_script("fem/io/scripts/plot_profiles.py", args);
 }
 
-// --grading measured: the quantity by height of the data's preparation and alpha; nullptr otherwise.
-std::shared_ptr<const HeightProfile> measured_profile_of(const ProfileSet& data, const Settings& s) {
-  if (s.height_profile.empty()) return nullptr;
-  return read_micro_height_profile(s.height_profile, data.preparation(), data.alpha_deg(), s.profile_quantity,
-                                   data.profiles().front().header.number("h_over_d"));
+// --grading measured or fabric: what it follows, by height, of the data's preparation and alpha.
+MeasuredLayer measured_layer_of(const ProfileSet& data, const Settings& s) {
+  MeasuredLayer layer;
+  if (s.height_profile.empty()) return layer;
+  const auto read = [&](const std::string& quantity) {
+    return read_micro_height_profile(s.height_profile, data.preparation(), data.alpha_deg(), quantity,
+                                     data.profiles().front().header.number("h_over_d"));
+  };
+  if (s.grading == "fabric") {
+    layer.fabric_c2 = read("fabric_c2");
+    layer.fabric_s2 = read("fabric_s2");
+  } else {
+    layer.quantity = read(s.profile_quantity);
+  }
+  return layer;
 }
 
 // The homogeneous fit, then the grading's fit from its optimum, both printed.
@@ -201,7 +211,7 @@ GradedRun graded_run(const ProfileSet& data, const Settings& s, const std::strin
   FitRun inputs;
   report_inputs(data, inputs);
   const FitOptions options = fit_options(s);
-  GradedRun run = fit_graded_layer(data, GradingFamily::named(s.grading, measured_profile_of(data, s)), options,
+  GradedRun run = fit_graded_layer(data, GradingFamily::named(s.grading, measured_layer_of(data, s)), options,
                                    {s.axis_starts, s.profile});
   run.homogeneous.sum_rules = inputs.sum_rules;
   describe_run(run.homogeneous, data, options, s, command);
@@ -314,7 +324,7 @@ int fit_scan(const std::vector<std::string>& arguments, const Settings& s, const
   for (const auto& folder : folders) {
     sets.push_back(ProfileSet::load({folder.string()}, s.load_depth_over_h));
     model_for(sets.back(), s);
-    measured_profile_of(sets.back(), s);
+    measured_layer_of(sets.back(), s);
   }
   ProgressOptions quiet;
   quiet.quiet = s.quiet;
@@ -370,11 +380,12 @@ int main(int argc, char** argv) {
                "linearly with height), linear-rotation (surface_ratio, surface_rotation_deg), anisotropy "
                "(surface_anisotropy_ratio: ln(E1/E2) scaling linearly with height), linear-anisotropy "
                "(surface_ratio, surface_anisotropy_ratio) or skin (delta, skin_anisotropy_ratio, skin_rotation_deg: "
-               "a top layer of its own anisotropy and axis) or measured (measured_exponent: the moduli as a power "
-               "of a quantity measured by height, --height-profile)", s.grading);
+               "a top layer of its own anisotropy and axis), measured (measured_exponent: the moduli as a power "
+               "of a quantity measured by height, --height-profile) or fabric (fabric_anisotropy_exponent, "
+               "fabric_axis_weight: the anisotropy and the axis following the contact fabric by height)", s.grading);
     cli.option("height-profile",
-               "--grading measured: dem-layer micro's micro_profiles.csv holding the quantity by height of each "
-               "input's preparation and alpha", s.height_profile);
+               "--grading measured or fabric: dem-layer micro's micro_profiles.csv holding the quantity (or "
+               "fabric_c2 and fabric_s2) by height of each input's preparation and alpha", s.height_profile);
     cli.option("profile-quantity", "--grading measured: the quantity of --height-profile the moduli follow "
                "(mobilisation, Z, phi, ...)", s.profile_quantity);
     cli.flag("profile",
@@ -422,8 +433,10 @@ int main(int argc, char** argv) {
       const bool follows = grading_catalog_entry(s.grading)->follows_profile;
       if (follows && s.height_profile.empty())
         throw UsageError("--grading " + s.grading + " follows a measured profile: give --height-profile");
-      if (!follows && (cli.given("height-profile") || cli.given("profile-quantity")))
-        throw UsageError("--height-profile and --profile-quantity are for --grading measured");
+      if (!follows && cli.given("height-profile"))
+        throw UsageError("--height-profile is for --grading measured or fabric");
+      if (s.grading != "measured" && cli.given("profile-quantity"))
+        throw UsageError("--profile-quantity is for --grading measured");
     }
     if ((s.model == "fem" || s.model == "spectral+fem" || s.model == "graded") && !fe_model_available())
       throw UsageError("--model " + s.model + " needs the deal.II build (this orthofit has the spectral model only)");

@@ -15,12 +15,13 @@ namespace granular {
 
 // ---------------------------------------------------------------- GradingFamily
 
-GradingFamily GradingFamily::named(const std::string& name, std::shared_ptr<const HeightProfile> measured) {
+GradingFamily GradingFamily::named(const std::string& name, MeasuredLayer measured) {
   const GradingCatalogEntry* entry = grading_catalog_entry(name);
   if (!entry) throw std::invalid_argument("unknown grading '" + name + "' (" + names_text() + ")");
-  if (entry->follows_profile && !measured)
+  const bool has = name == "measured" ? bool(measured.quantity) : bool(measured.fabric_c2 && measured.fabric_s2);
+  if (entry->follows_profile && !has)
     throw std::invalid_argument("grading '" + name + "' follows a measured height profile, and none was given");
-  if (!entry->follows_profile && measured)
+  if (!entry->follows_profile && !measured.empty())
     throw std::invalid_argument("grading '" + name + "' takes no height profile");
   GradingFamily f;
   f.name_ = name;
@@ -44,6 +45,10 @@ GradingFamily GradingFamily::named(const std::string& name, std::shared_ptr<cons
   // The DEM's mobilisation varies by about 15 % about its mean: exponents of
   // order 1 change the moduli by as much.
   else if (name == "measured") f.extras_ = {{"measured_exponent", Range::free, {-2, -0.5, 0.5, 2}}};
+  // The DEM's a2 by height varies by up to 40 % about its mean, theta2 by up
+  // to 30 deg in the top row (90 at alpha = 0).
+  else if (name == "fabric")
+    f.extras_ = {{"fabric_anisotropy_exponent", Range::free, {0.0, 1.0, 2.0}}, {"fabric_axis_weight", Range::free, {0.0, 1.0}}};
   else throw std::logic_error("grading '" + name + "' is in the catalog but not made here");
   return f;
 }
@@ -79,7 +84,9 @@ GradedMaterial GradingFamily::material(const OrthotropicMaterial& bulk, const st
   if (name_ == "anisotropy") return GradedMaterial::graded_anisotropy(GradedMaterial::homogeneous(bulk), x[0]);
   if (name_ == "linear-anisotropy") return GradedMaterial::graded_anisotropy(linear_grading(bulk, x[0]), x[1]);
   if (name_ == "skin") return GradedMaterial::surface_skin(bulk, x[0], x[1], x[2]);
-  if (name_ == "measured") return GradedMaterial::following_profile(bulk, *measured_, x[0]);
+  if (name_ == "measured") return GradedMaterial::following_profile(bulk, *measured_.quantity, x[0]);
+  if (name_ == "fabric")
+    return GradedMaterial::following_fabric(bulk, *measured_.fabric_c2, *measured_.fabric_s2, x[0], x[1]);
   return GradedMaterial::surface_layer(bulk, x[0], x[1], name_ == "surface-shear" ? x[2] : 1.0);
 }
 

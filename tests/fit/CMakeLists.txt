@@ -99,8 +99,12 @@ fit_cli_test(fit_cli_measured_needs_profile EXIT 2 ONE_LINE_ERROR
              OUTPUT "orthofit: error: --grading measured follows a measured profile: give --height-profile"
              COMMAND $<TARGET_FILE:orthofit> ${fit_data}/GG_alpha10 --model graded --grading measured)
 fit_cli_test(fit_cli_profile_needs_measured EXIT 2 ONE_LINE_ERROR
-             OUTPUT "orthofit: error: --height-profile and --profile-quantity are for --grading measured"
+             OUTPUT "orthofit: error: --height-profile is for --grading measured or fabric"
              COMMAND $<TARGET_FILE:orthofit> ${fit_data}/GG_alpha10 --model graded --grading linear --height-profile x.csv)
+fit_cli_test(fit_cli_quantity_needs_measured EXIT 2 ONE_LINE_ERROR
+             OUTPUT "orthofit: error: --profile-quantity is for --grading measured"
+             COMMAND $<TARGET_FILE:orthofit> ${fit_data}/GG_alpha10 --model graded --grading fabric --height-profile x.csv
+                     --profile-quantity Z)
 # Every folder's profile is read before the first fit: a missing file stops the scan at once, with no table.
 fit_cli_test(fit_cli_measured_missing_file EXIT 1 ONE_LINE_ERROR OUTPUT "orthofit: error: cannot open table '.*absent.csv'"
              ABSENT ${out}/measured

@@ -20,18 +20,28 @@
 using namespace granular;
 
 namespace {
-// The mobilisation by height of the study's GG 16.5 deg layer (bins of 3 d,
-// h = 22.75 d; data/dem/fabric_by_height/GG/micro_profiles.csv, rounded).
-std::shared_ptr<const HeightProfile> measured_mobilisation() {
+// The mobilisation and the contact fabric by height of the study's GG 16.5
+// deg layer (bins of 3 d, h = 22.75 d; data/dem/fabric_by_height/GG/
+// micro_profiles.csv, rounded): a2 0.23 to 0.32, theta2 -54 to -63 deg.
+std::vector<double> bin_heights() {
   std::vector<double> heights;
   for (int b = 0; b < 8; ++b) heights.push_back((1.5 + 3 * b) / 22.75);
-  return std::make_shared<const HeightProfile>("mobilisation", heights,
-                                               std::vector<double>{0.375, 0.344, 0.336, 0.324, 0.306, 0.280, 0.260, 0.257});
+  return heights;
+}
+MeasuredLayer measured_layer() {
+  MeasuredLayer m;
+  m.quantity = std::make_shared<const HeightProfile>(
+      "mobilisation", bin_heights(), std::vector<double>{0.375, 0.344, 0.336, 0.324, 0.306, 0.280, 0.260, 0.257});
+  m.fabric_c2 = std::make_shared<const HeightProfile>(
+      "fabric_c2", bin_heights(), std::vector<double>{-0.0375, -0.0225, -0.0216, -0.0268, -0.0214, -0.0270, -0.0271, -0.0959});
+  m.fabric_s2 = std::make_shared<const HeightProfile>(
+      "fabric_s2", bin_heights(), std::vector<double>{-0.1102, -0.1090, -0.1114, -0.1170, -0.1171, -0.1145, -0.1166, -0.1278});
+  return m;
 }
 
-// Families that follow a measured profile are made with one, the others without.
+// Families that follow a measured layer are made with one, the others without.
 GradingFamily family_named(const std::string& name) {
-  return GradingFamily::named(name, grading_catalog_entry(name)->follows_profile ? measured_mobilisation() : nullptr);
+  return GradingFamily::named(name, grading_catalog_entry(name)->follows_profile ? measured_layer() : MeasuredLayer{});
 }
 }  // namespace
 
@@ -56,13 +66,16 @@ TEST(GradingFamily, SearchCoordinatesRoundTripAndStayInRange) {
   for (const GradingCatalogEntry& e : grading_catalog)
     EXPECT_EQ(family_named(std::string(e.name)).n_extra(), e.n_extra) << e.name;
   EXPECT_EQ(grading_catalog_entry("base"), nullptr);
-  EXPECT_EQ(grading_names_joined("|"), "surface|surface-shear|power|linear|rotation|linear-rotation|anisotropy|linear-anisotropy|skin|measured");
+  EXPECT_EQ(grading_names_joined("|"), "surface|surface-shear|power|linear|rotation|linear-rotation|anisotropy|linear-anisotropy|skin|measured|fabric");
   EXPECT_EQ(grading_names_joined("|", false), "surface|surface-shear|power|linear|rotation|linear-rotation|anisotropy|linear-anisotropy|skin");
   // The profile goes with the family that follows it, and with no other.
   EXPECT_THROW(GradingFamily::named("measured"), std::invalid_argument);
-  EXPECT_THROW(GradingFamily::named("linear", measured_mobilisation()), std::invalid_argument);
+  MeasuredLayer quantity_only;
+  quantity_only.quantity = measured_layer().quantity;
+  EXPECT_THROW(GradingFamily::named("fabric", quantity_only), std::invalid_argument);
+  EXPECT_THROW(GradingFamily::named("linear", measured_layer()), std::invalid_argument);
   EXPECT_EQ(family_named("measured").material({0.3, 0.6, 0.3, 20}, {-2.0}).describe(),
-            GradedMaterial::following_profile({0.3, 0.6, 0.3, 20}, *measured_mobilisation(), -2.0).describe());
+            GradedMaterial::following_profile({0.3, 0.6, 0.3, 20}, *measured_layer().quantity, -2.0).describe());
   // A search that drives r to 1 in floating point has reached the linear
   // family's limit, the homogeneous layer (it threw, as a power law of d0 = inf).
   const GradingFamily linear = GradingFamily::named("linear");
@@ -375,7 +388,7 @@ TEST(GradedFit, TheSofteningAndTheAnisotropyGradedTogetherAreToldApart) {
 // homogeneous, a rise of 471.5 where one error's is 17.3.
 TEST(GradedFit, RecoversModuliThatFollowAMeasuredProfile) {
   const OrthotropicMaterial bulk{0.3, 0.6, 0.3, 20};
-  SyntheticLayer layer(GradedMaterial::following_profile(bulk, *measured_mobilisation(), -2.0), 0.05, 17);
+  SyntheticLayer layer(GradedMaterial::following_profile(bulk, *measured_layer().quantity, -2.0), 0.05, 17);
   const GradedFitResult g = fit_family(layer, "measured");
   const std::vector<double> truth{0.3, 0.6, 0.3, 20, -2.0};
   ASSERT_EQ(g.parameter_names[4], "measured_exponent");
@@ -384,5 +397,23 @@ TEST(GradedFit, RecoversModuliThatFollowAMeasuredProfile) {
   std::printf("[ figures  ] chi2 rise to the homogeneous layer %.1f, one error's rise %.2f\n",
               layer.homogeneous.chi2 - g.chi2, g.profile_threshold[4]);
   EXPECT_GT(layer.homogeneous.chi2 - g.chi2, 9 * g.profile_threshold[4]);
+}
+
+// A layer whose anisotropy is twice the fabric's relative grading (exponent
+// 2) and whose axis turns as the contacts' do (weight 1), on the GG 16.5 deg
+// fabric (noise a third of the usual): 'fabric' recovers the six parameters
+// within 3.5 stated sigma.  Measured (seed 18): exponent 2.37 +- 0.57,
+// weight 1.30 +- 0.58 (the fabric's axis turns by 8 deg in the top row
+// alone: the weight is loosely fixed); chi2 906.6 against 1211.4 homogeneous.
+TEST(GradedFit, RecoversAnAnisotropyAndAxisThatFollowTheFabric) {
+  const OrthotropicMaterial bulk{0.3, 0.6, 0.3, -50};
+  const MeasuredLayer m = measured_layer();
+  SyntheticLayer layer(GradedMaterial::following_fabric(bulk, *m.fabric_c2, *m.fabric_s2, 2.0, 1.0), 0.05, 18);
+  const GradedFitResult g = fit_family(layer, "fabric");
+  const std::vector<double> truth{0.3, 0.6, 0.3, -50, 2.0, 1.0};
+  ASSERT_EQ(g.parameter_names[5], "fabric_axis_weight");
+  for (std::size_t a = 0; a < truth.size(); ++a)
+    EXPECT_LT(std::abs(g.parameters[a] - truth[a]), 3.5 * g.errors[a]) << g.parameter_names[a];
+  EXPECT_LT(g.chi2, layer.homogeneous.chi2);
 }
 #endif

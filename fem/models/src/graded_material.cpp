@@ -92,6 +92,8 @@ GradedMaterial GradedMaterial::power_law(const OrthotropicMaterial& bulk, double
 GradedMaterial GradedMaterial::following_profile(const OrthotropicMaterial& bulk, const HeightProfile& x,
                                                  double exponent) {
   if (!std::isfinite(exponent)) throw std::invalid_argument("grading following a profile: the exponent must be finite");
+  for (double v : x.values())
+    if (!(v > 0)) throw std::invalid_argument("grading following '" + x.name() + "': its values must be positive");
   const DepthModuli b = DepthModuli::of(bulk);
   auto at = [b, x, mean = x.layer_mean(), exponent](double n) {
     return stiffer(b, std::pow(x.at(n) / mean, exponent));
@@ -123,6 +125,33 @@ GradedMaterial GradedMaterial::graded_anisotropy(const GradedMaterial& base, dou
   return GradedMaterial(at, base.interfaces_,
                         "anisotropy ln(E1/E2) times " + format_double(surface_anisotropy_ratio) + " at the surface, " +
                             base.describe());
+}
+
+namespace {
+// The anisotropy a2 and the axis theta2 (deg) of the fabric moments <cos 2a>, <sin 2a>.
+struct Fabric {
+  double a2, theta2_deg;
+};
+Fabric fabric_of(double c2, double s2) { return {2 * std::hypot(c2, s2), 0.5 * std::atan2(s2, c2) * 180 / M_PI}; }
+}  // namespace
+
+GradedMaterial GradedMaterial::following_fabric(const OrthotropicMaterial& bulk, const HeightProfile& c2,
+                                                const HeightProfile& s2, double anisotropy_exponent, double axis_weight) {
+  if (!std::isfinite(anisotropy_exponent) || !std::isfinite(axis_weight))
+    throw std::invalid_argument("grading following the fabric: the exponent and the axis weight must be finite");
+  const Fabric mean = fabric_of(c2.layer_mean(), s2.layer_mean());
+  if (!(mean.a2 > 0)) throw std::invalid_argument("grading following the fabric: the layer's fabric is isotropic");
+  const DepthModuli b = DepthModuli::of(bulk);
+  auto at = [b, c2, s2, mean, anisotropy_exponent, axis_weight](double n) {
+    const Fabric here = fabric_of(c2.at(n), s2.at(n));
+    DepthModuli m = with_anisotropy_times(b, std::pow(here.a2 / mean.a2, anisotropy_exponent));
+    m.tau_deg += axis_weight * std::remainder(here.theta2_deg - mean.theta2_deg, 180.0);
+    return m;
+  };
+  return GradedMaterial(at, {},
+                        "anisotropy as (a2 / mean)^" + format_double(anisotropy_exponent) + ", axis " +
+                            format_double(axis_weight) + " theta2 of fabric (" + c2.describe() + ", " + s2.describe() +
+                            ") on " + bulk.describe());
 }
 
 GradedMaterial GradedMaterial::surface_skin(const OrthotropicMaterial& bulk, double delta, double anisotropy_ratio,

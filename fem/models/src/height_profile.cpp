@@ -15,9 +15,9 @@ HeightProfile::HeightProfile(std::string name, std::vector<double> n_over_h, std
   for (std::size_t i = 0; i < n_over_h_.size(); ++i) {
     if (!std::isfinite(n_over_h_[i]) || (i > 0 && !(n_over_h_[i] > n_over_h_[i - 1])))
       throw std::invalid_argument("height profile '" + name_ + "': heights must be finite and strictly increasing");
-    if (!std::isfinite(values_[i]) || !(values_[i] > 0))
+    if (!std::isfinite(values_[i]))
       throw std::invalid_argument("height profile '" + name_ + "': the value at n/h = " + format_double(n_over_h_[i]) +
-                                  " is " + format_double(values_[i]) + ", not finite and positive");
+                                  " is not finite");
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include "fem_models/graded_material.hpp"
 #include "fit_core/grading_catalog.hpp"
+#include "fit_core/measured_profile.hpp"
 #include "fit_core/misfit.hpp"
 #include "fit_core/orthotropic_fit.hpp"
 
@@ -28,11 +29,14 @@ public:
   //                   the stiffness and the anisotropy graded apart)
   //   skin:           delta, skin_anisotropy_ratio, skin_rotation_deg (surface_skin: a top layer
   //                   of its own anisotropy and axis)
-  //   measured:       measured_exponent (following_profile: the moduli as a power of a quantity
-  //                   measured by height, `measured`, which this family alone takes)
+  //   measured:       measured_exponent (following_profile: the moduli as a power of
+  //                   measured.quantity)
+  //   fabric:         fabric_anisotropy_exponent, fabric_axis_weight (following_fabric: the
+  //                   anisotropy and the axis following measured.fabric_c2, fabric_s2)
   // The names are grading_catalog's.  Throws std::invalid_argument for another
-  // name, for measured without a profile and for a profile given to another.
-  static GradingFamily named(const std::string& name, std::shared_ptr<const HeightProfile> measured = nullptr);
+  // name, for a family that follows a measurement without it, and for a
+  // measurement given to a family that follows none.
+  static GradingFamily named(const std::string& name, MeasuredLayer measured = {});
   static std::vector<std::string> names();
   static std::string names_text();  // "surface, ..., or linear-rotation", for messages
 
@@ -68,7 +72,7 @@ private:
   };
   std::string name_;
   std::vector<Extra> extras_;
-  std::shared_ptr<const HeightProfile> measured_;
+  MeasuredLayer measured_;
 };
 
 // chi2 along one extra parameter, every other parameter refitted at each

@@ -16,7 +16,7 @@ struct GradingCatalogEntry {
   bool follows_profile = false;  // needs a measured height profile (GradingFamily::named)
 };
 
-inline constexpr std::array<GradingCatalogEntry, 10> grading_catalog{{
+inline constexpr std::array<GradingCatalogEntry, 11> grading_catalog{{
     {"surface", 2},
     {"surface-shear", 3},
     {"power", 2},
@@ -27,6 +27,7 @@ inline constexpr std::array<GradingCatalogEntry, 10> grading_catalog{{
     {"linear-anisotropy", 2},
     {"skin", 3},
     {"measured", 1, true},
+    {"fabric", 2, true},
 }};
 
 // The entry of `name`; nullptr for a name not in the catalog.

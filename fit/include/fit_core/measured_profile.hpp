@@ -9,6 +9,15 @@
 
 namespace granular {
 
+// What the micro analysis of a DEM layer measured by height, for the graded
+// families that follow it: `measured` reads `quantity`, `fabric` the two
+// moments of the contact normals.
+struct MeasuredLayer {
+  std::shared_ptr<const HeightProfile> quantity;
+  std::shared_ptr<const HeightProfile> fabric_c2, fabric_s2;  // <cos 2a>, <sin 2a>
+  bool empty() const { return !quantity && !fabric_c2 && !fabric_s2; }
+};
+
 // The rows of `preparation`, `alpha_deg` and `quantity` (mobilisation, Z, phi,
 // ...), each bin at its centre's height over h_over_d (the response data's
 // layer thickness, in d).  Throws std::runtime_error naming the file and what

@@ -69,7 +69,19 @@ public:
   // the DEM layer (e.g. the contacts' mobilisation: contacts near the
   // Coulomb threshold slide under a response) as a power of it; the bulk is
   // the layer where x is its mean, and exponent 0 the homogeneous layer.
+  // Throws std::invalid_argument unless x is positive at every point.
   static GradedMaterial following_profile(const OrthotropicMaterial& bulk, const HeightProfile& x, double exponent);
+  // `bulk` whose anisotropy and axis follow the contact fabric measured by
+  // height, <cos 2a> and <sin 2a> of the contact normals a (from n toward +t,
+  // as tau): a2 = 2 |(c2, s2)| and theta2 = atan2(s2, c2) / 2 at each height,
+  // <a2> and <theta2> those of the layer-mean moments.  ln(E1/E2) is the
+  // bulk's times (a2(n) / <a2>)^anisotropy_exponent (sqrt(E1 E2), G and
+  // sqrt(nu12 nu21) kept, as in graded_anisotropy) and tau is the bulk's plus
+  // axis_weight (theta2(n) - <theta2>), the difference taken in (-90, 90].
+  // (0, 0) is the homogeneous layer; (1, 1) an anisotropy proportional to
+  // the fabric's, with its axis turning as the contacts' does.
+  static GradedMaterial following_fabric(const OrthotropicMaterial& bulk, const HeightProfile& c2, const HeightProfile& s2,
+                                         double anisotropy_exponent, double axis_weight);
   // `base` with its orthotropic axis turned by surface_rotation_deg * n/h: tau
   // unchanged at the base, turned by surface_rotation_deg at the surface (the
   // fabric of the surface rows need not be the bulk's); `base` itself for 0.

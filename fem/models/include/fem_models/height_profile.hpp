@@ -15,7 +15,7 @@ public:
   // constant beyond the first and the last.  `name` says what was measured
   // (e.g. "mobilisation, GG alpha 16.5 deg").  Throws std::invalid_argument
   // unless there are at least two heights, strictly increasing and finite,
-  // and every value is finite and positive.
+  // and every value is finite (signed: a fabric moment may be negative).
   HeightProfile(std::string name, std::vector<double> n_over_h, std::vector<double> values);
 
   double at(double n_over_h) const;
