@@ -149,6 +149,21 @@ struct SyntheticLayer {
   FitResult homogeneous;
 };
 
+// Every parameter of `g` within 3.5 stated sigma of `truth` (bulk 4, then the extras).
+void expect_recovered(const GradedFitResult& g, const std::vector<double>& truth) {
+  ASSERT_EQ(g.parameters.size(), truth.size());
+  for (std::size_t a = 0; a < truth.size(); ++a)
+    EXPECT_LT(std::abs(g.parameters[a] - truth[a]), 3.5 * g.errors[a]) << g.parameter_names[a];
+}
+
+// The homogeneous layer more than 3 stated errors of extra `index` away:
+// chi2 rises by more than 9 times the rise of one error.
+void expect_far_from_homogeneous(const SyntheticLayer& layer, const GradedFitResult& g, std::size_t index) {
+  std::printf("[ figures  ] chi2 rise to the homogeneous layer %.1f, one error's rise %.2f\n",
+              layer.homogeneous.chi2 - g.chi2, g.profile_threshold[index]);
+  EXPECT_GT(layer.homogeneous.chi2 - g.chi2, 9 * g.profile_threshold[index]);
+}
+
 }  // namespace
 
 // Profiles of a soft surface sheet (delta = 0.15, moduli x 0.2) with the noise
@@ -165,12 +180,9 @@ TEST(GradedFit, RecoversASurfaceLayerFromTheHomogeneousOptimum) {
   const FitResult& homogeneous = layer.homogeneous;
 
   const GradedFitResult r = GradedFit(GradingFamily::named("surface")).fit(layer.fem, homogeneous.material);
-  ASSERT_EQ(r.parameters.size(), 6u);
   std::printf("[ figures  ] homogeneous chi2/dof %.3f, graded %.3f after %zu FE evaluations\n", homogeneous.chi2_per_dof,
               r.chi2_per_dof, r.evaluations);
-  for (std::size_t a = 0; a < 6; ++a)
-    EXPECT_LT(std::abs(r.parameters[a] - truth[a]), 3.5 * r.errors[a])
-        << r.parameter_names[a] << " fit " << r.parameters[a] << " +- " << r.errors[a];
+  expect_recovered(r, truth);
   EXPECT_LT(r.chi2, homogeneous.chi2 - 100);
   EXPECT_LT(r.chi2_per_dof, 1.6);
   EXPECT_GT(r.chi2_per_dof, 0.5);
@@ -280,9 +292,7 @@ TEST(GradedFit, TheDecoupledFamilyTellsATurningAxisFromASoftSurface) {
 
   const GradedFitResult rotation = fit_family(turning, "rotation");
   const std::vector<double> truth{0.3, 0.6, 0.3, 20, 30};
-  ASSERT_EQ(rotation.parameters.size(), 5u);
-  for (std::size_t a = 0; a < 5; ++a)
-    EXPECT_LT(std::abs(rotation.parameters[a] - truth[a]), 3.5 * rotation.errors[a]) << rotation.parameter_names[a];
+  expect_recovered(rotation, truth);
   EXPECT_LT(rotation.chi2, turning.homogeneous.chi2 - 100);
 
   const GradedFitResult both = fit_family(turning, "linear-rotation");
@@ -322,8 +332,7 @@ TEST(GradedFit, AxisStartsTurnTheBulkAndKeepTheLowestSearch) {
   EXPECT_NEAR(g.axis_start_tau[1], off.tau_deg + 60 - 180, 1e-9);
   EXPECT_NEAR(g.axis_start_tau[2], off.tau_deg + 120 - 180, 1e-9);
   EXPECT_EQ(g.chi2, *std::min_element(g.axis_start_chi2.begin(), g.axis_start_chi2.end()));
-  for (std::size_t a = 0; a < truth.size(); ++a)
-    EXPECT_LT(std::abs(g.parameters[a] - truth[a]), 3.5 * g.errors[a]) << g.parameter_names[a];
+  expect_recovered(g, truth);
   EXPECT_THROW(GradedFit(linear, {}, 0), std::invalid_argument);
 }
 
@@ -339,11 +348,8 @@ TEST(GradedFit, RecoversAnAnisotropyVanishingAtTheSurface) {
   const GradedFitResult g = fit_family(layer, "anisotropy");
   const std::vector<double> truth{0.3, 0.6, 0.3, 20, 0.0};
   ASSERT_EQ(g.parameter_names[4], "surface_anisotropy_ratio");
-  for (std::size_t a = 0; a < truth.size(); ++a)
-    EXPECT_LT(std::abs(g.parameters[a] - truth[a]), 3.5 * g.errors[a]) << g.parameter_names[a];
-  std::printf("[ figures  ] chi2 rise to the homogeneous layer %.1f, one error's rise %.2f\n",
-              layer.homogeneous.chi2 - g.chi2, g.profile_threshold[4]);
-  EXPECT_GT(layer.homogeneous.chi2 - g.chi2, 9 * g.profile_threshold[4]);
+  expect_recovered(g, truth);
+  expect_far_from_homogeneous(layer, g, 4);
 }
 
 // A uniform bulk under a skin of 0.15 h twice as anisotropic and turned by
@@ -356,8 +362,7 @@ TEST(GradedFit, RecoversASkinOfItsOwnAnisotropyAndAxis) {
   const GradedFitResult g = fit_family(layer, "skin");
   const std::vector<double> truth{0.3, 0.6, 0.3, 20, 0.15, 2.0, -25.0};
   ASSERT_EQ(g.parameter_names[6], "skin_rotation_deg");
-  for (std::size_t a = 0; a < truth.size(); ++a)
-    EXPECT_LT(std::abs(g.parameters[a] - truth[a]), 3.5 * g.errors[a]) << g.parameter_names[a];
+  expect_recovered(g, truth);
   EXPECT_LT(g.chi2, layer.homogeneous.chi2);
 }
 
@@ -375,8 +380,7 @@ TEST(GradedFit, TheSofteningAndTheAnisotropyGradedTogetherAreToldApart) {
   const std::vector<double> truth{0.3, 0.6, 0.3, 20, 0.5, 0.0};
   ASSERT_EQ(g.parameter_names[4], "surface_ratio");
   ASSERT_EQ(g.parameter_names[5], "surface_anisotropy_ratio");
-  for (std::size_t a = 0; a < truth.size(); ++a)
-    EXPECT_LT(std::abs(g.parameters[a] - truth[a]), 3.5 * g.errors[a]) << g.parameter_names[a];
+  expect_recovered(g, truth);
   for (const char* one : {"linear", "anisotropy"}) EXPECT_LE(g.chi2, fit_family(layer, one).chi2 * (1 + 1e-6)) << one;
 }
 
@@ -392,11 +396,8 @@ TEST(GradedFit, RecoversModuliThatFollowAMeasuredProfile) {
   const GradedFitResult g = fit_family(layer, "measured");
   const std::vector<double> truth{0.3, 0.6, 0.3, 20, -2.0};
   ASSERT_EQ(g.parameter_names[4], "measured_exponent");
-  for (std::size_t a = 0; a < truth.size(); ++a)
-    EXPECT_LT(std::abs(g.parameters[a] - truth[a]), 3.5 * g.errors[a]) << g.parameter_names[a];
-  std::printf("[ figures  ] chi2 rise to the homogeneous layer %.1f, one error's rise %.2f\n",
-              layer.homogeneous.chi2 - g.chi2, g.profile_threshold[4]);
-  EXPECT_GT(layer.homogeneous.chi2 - g.chi2, 9 * g.profile_threshold[4]);
+  expect_recovered(g, truth);
+  expect_far_from_homogeneous(layer, g, 4);
 }
 
 // A layer whose anisotropy is twice the fabric's relative grading (exponent
@@ -412,8 +413,7 @@ TEST(GradedFit, RecoversAnAnisotropyAndAxisThatFollowTheFabric) {
   const GradedFitResult g = fit_family(layer, "fabric");
   const std::vector<double> truth{0.3, 0.6, 0.3, -50, 2.0, 1.0};
   ASSERT_EQ(g.parameter_names[5], "fabric_axis_weight");
-  for (std::size_t a = 0; a < truth.size(); ++a)
-    EXPECT_LT(std::abs(g.parameters[a] - truth[a]), 3.5 * g.errors[a]) << g.parameter_names[a];
+  expect_recovered(g, truth);
   EXPECT_LT(g.chi2, layer.homogeneous.chi2);
 }
 #endif
