@@ -6,11 +6,30 @@
 #include "fit_core/profile_set.hpp"
 #include "fit_core/synthetic_profiles.hpp"
 
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 namespace granular::test {
+
+// A test with a fresh folder of its own (named by the process and the test),
+// removed afterwards.
+class FolderTest : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("fit_test_" + std::to_string(::getpid()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path dir_;
+};
 
 // load_depth_over_h: the force buried that deep below the surface (in h).
 inline ProfileSet synthetic_set(const OrthotropicMaterial& material, unsigned long seed,

@@ -35,15 +35,8 @@ std::string slurp(const fs::path& path) {
   return s.str();
 }
 
-class Cli : public ::testing::Test {
+class Cli : public test::FolderTest {
 protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("fit_test_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   CommandResult run(const std::string& command_line) const {
     const std::string cmd =
         command_line + " > " + (dir_ / "stdout").string() + " 2> " + (dir_ / "stderr").string();
@@ -54,7 +47,6 @@ protected:
     r.err = slurp(dir_ / "stderr");
     return r;
   }
-  fs::path dir_;
 };
 
 // What print_table shows: the value with `digits` significant digits.
@@ -365,6 +357,7 @@ TEST_F(Cli, OrthofitScansGradedFitsOneRowPerAlpha) {
   EXPECT_FALSE(one.contains("profiles"));
   const CommandResult misuse = run(std::string(ORTHOFIT_EXE) + " " + (scan / "a").string() + " --profile --quiet");
   EXPECT_EQ(misuse.exit_code, 2);
-  EXPECT_NE(misuse.err.find("--profile are for --model graded"), std::string::npos) << misuse.err;
+  EXPECT_NE(misuse.err.find("--profile, --height-profile and --profile-quantity are for --model graded"), std::string::npos)
+      << misuse.err;
 }
 #endif

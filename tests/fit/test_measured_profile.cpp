@@ -2,10 +2,9 @@
 // follows one: the rows of one preparation, alpha and quantity, each bin at
 // its centre over the layer's thickness.
 #include "fit_core/measured_profile.hpp"
+#include "fit_test_support.hpp"
 
 #include <gtest/gtest.h>
-
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -15,12 +14,10 @@ using namespace granular;
 
 namespace {
 
-class MicroProfileFile : public ::testing::Test {
+class MicroProfileFile : public test::FolderTest {
 protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("fit_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
+    FolderTest::SetUp();
     // As dem-layer micro writes it: two angles, two quantities, bins of 3 d;
     // the second angle's mobilisation from samples that kept none (NaN).
     std::ofstream(path()) << "# kind: micro-profiles\n# profile_bin_over_d: 3\n"
@@ -30,9 +27,7 @@ protected:
                              "GG,8,0,3,mobilisation,nan,nan\nGG,8,3,6,mobilisation,nan,nan\n"
                              "RL,0,0,3,mobilisation,0.4,0.01\n";
   }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string path() const { return (dir_ / "micro_profiles.csv").string(); }
-  fs::path dir_;
 };
 
 }  // namespace

@@ -15,17 +15,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class ProfileSetFiles : public ::testing::Test {
+class ProfileSetFiles : public test::FolderTest {
 protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("fit_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    FolderTest::SetUp();
     const ProfileSet set = test::synthetic_set({0.3, 0.6, 0.3, 20}, 3, 0.15, {-30, 0, 30});
     profiles_ = set.profiles();
   }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string write(const Profile& p, const std::string& name) {
     const std::string path = (dir_ / name).string();
     write_profile(path, p);
@@ -45,7 +41,6 @@ protected:
     }
     return "";
   }
-  fs::path dir_;
   std::vector<Profile> profiles_;
 };
 
