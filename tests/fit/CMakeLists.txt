@@ -105,11 +105,14 @@ fit_cli_test(fit_cli_quantity_needs_measured EXIT 2 ONE_LINE_ERROR
              OUTPUT "orthofit: error: --profile-quantity is for --grading measured"
              COMMAND $<TARGET_FILE:orthofit> ${fit_data}/GG_alpha10 --model graded --grading fabric --height-profile x.csv
                      --profile-quantity Z)
-# Every folder's profile is read before the first fit: a missing file stops the scan at once, with no table.
-fit_cli_test(fit_cli_measured_missing_file EXIT 1 ONE_LINE_ERROR OUTPUT "orthofit: error: cannot open table '.*absent.csv'"
-             ABSENT ${out}/measured
-             COMMAND $<TARGET_FILE:orthofit> --scan ${fit_data}/GG_scan --model graded --grading measured
-                     --height-profile ${out}/absent.csv --table ${out}/measured/scan.csv)
+# Every folder's profile is read before the first fit: a missing file stops the scan at once, with no table
+# (the graded model needs the deal.II build: without it orthofit refuses it first).
+if(TARGET fem_fe)
+  fit_cli_test(fit_cli_measured_missing_file EXIT 1 ONE_LINE_ERROR OUTPUT "orthofit: error: cannot open table '.*absent.csv'"
+               ABSENT ${out}/measured
+               COMMAND $<TARGET_FILE:orthofit> --scan ${fit_data}/GG_scan --model graded --grading measured
+                       --height-profile ${out}/absent.csv --table ${out}/measured/scan.csv)
+endif()
 
 if(TARGET crosscheck_core)
   include(crosscheck.cmake)
