@@ -191,27 +191,18 @@ void plot_fit(const std::string& png, const FitRun& run, const std::vector<std::
 
 // --grading measured or fabric: what it follows, by height, of the data's preparation and alpha.
 MeasuredLayer measured_layer_of(const ProfileSet& data, const Settings& s) {
-  MeasuredLayer layer;
-  if (s.height_profile.empty()) return layer;
-  const auto read = [&](const std::string& quantity) {
-    return read_micro_height_profile(s.height_profile, data.preparation(), data.alpha_deg(), quantity,
-                                     data.profiles().front().header.number("h_over_d"));
-  };
-  if (s.grading == "fabric") {
-    layer.fabric_c2 = read("fabric_c2");
-    layer.fabric_s2 = read("fabric_s2");
-  } else {
-    layer.quantity = read(s.profile_quantity);
-  }
-  return layer;
+  if (s.height_profile.empty()) return {};
+  return read_measured_layer(s.height_profile,
+                             {data.preparation(), data.alpha_deg(), data.profiles().front().header.number("h_over_d")},
+                             grading_catalog_entry(s.grading)->follows, s.profile_quantity);
 }
 
 // The homogeneous fit, then the grading's fit from its optimum, both printed.
-GradedRun graded_run(const ProfileSet& data, const Settings& s, const std::string& command) {
+GradedRun graded_run(const ProfileSet& data, MeasuredLayer measured, const Settings& s, const std::string& command) {
   FitRun inputs;
   report_inputs(data, inputs);
   const FitOptions options = fit_options(s);
-  GradedRun run = fit_graded_layer(data, GradingFamily::named(s.grading, measured_layer_of(data, s)), options,
+  GradedRun run = fit_graded_layer(data, GradingFamily::named(s.grading, std::move(measured)), options,
                                    {s.axis_starts, s.profile});
   run.homogeneous.sum_rules = inputs.sum_rules;
   describe_run(run.homogeneous, data, options, s, command);
@@ -222,7 +213,7 @@ GradedRun graded_run(const ProfileSet& data, const Settings& s, const std::strin
 
 // --model graded on one alpha.
 int fit_graded(const ProfileSet& data, const Settings& s, const std::string& command) {
-  const GradedRun run = graded_run(data, s, command);
+  const GradedRun run = graded_run(data, measured_layer_of(data, s), s, command);
   if (!s.json.empty()) write_output(s.json, [&](std::ostream& out) { write_graded_json(out, data, run); });
   if (!s.residuals.empty()) write_output(s.residuals, [&](std::ostream& out) { write_residual_table(out, data, run); });
   std::vector<std::string> fitted_paths;
@@ -284,12 +275,13 @@ void plot_scan_table(const Settings& s, const std::function<void(std::ostream&)>
 // table (the graded bulk under the homogeneous table's columns, then the
 // grading's parameters and the homogeneous chi2/dof); --json: an array of
 // the single fits' JSON.
-int fit_graded_scan(const std::vector<fs::path>& folders, const std::vector<ProfileSet>& sets, const Settings& s,
+int fit_graded_scan(const std::vector<fs::path>& folders, const std::vector<ProfileSet>& sets,
+                    const std::vector<MeasuredLayer>& measured, const Settings& s,
                     const std::string& command, ProgressReporter& scanned) {
   std::vector<GradedRun> runs;
   for (std::size_t i = 0; i < folders.size(); ++i) {
     std::cout << "== " << folders[i].string() << "\n";
-    runs.push_back(graded_run(sets[i], s, command));
+    runs.push_back(graded_run(sets[i], measured[i], s, command));
     if (!s.profiles_out.empty())
       write_fitted((fs::path(s.profiles_out) / folders[i].filename()).string(), runs.back().fitted, nullptr);
     scanned.update(long(i + 1), long(folders.size()));
@@ -321,15 +313,16 @@ int fit_scan(const std::vector<std::string>& arguments, const Settings& s, const
   if (folders.empty()) throw std::runtime_error(arguments[0] + ": no subfolders to scan");
 
   std::vector<ProfileSet> sets;  // every subfolder is checked before the first fit
+  std::vector<MeasuredLayer> measured;
   for (const auto& folder : folders) {
     sets.push_back(ProfileSet::load({folder.string()}, s.load_depth_over_h));
     model_for(sets.back(), s);
-    measured_layer_of(sets.back(), s);
+    measured.push_back(measured_layer_of(sets.back(), s));
   }
   ProgressOptions quiet;
   quiet.quiet = s.quiet;
   ProgressReporter scanned("orthofit --scan", "folders", quiet);
-  if (s.model == "graded") return fit_graded_scan(folders, sets, s, command, scanned);
+  if (s.model == "graded") return fit_graded_scan(folders, sets, measured, s, command, scanned);
   std::vector<Outcome> outcomes;
   for (std::size_t i = 0; i < folders.size(); ++i) {
     std::cout << "== " << folders[i].string() << "\n";
@@ -430,13 +423,15 @@ int main(int argc, char** argv) {
       if (std::find(names.begin(), names.end(), s.grading) == names.end())
         throw UsageError("--grading must be " + GradingFamily::names_text() + ", got '" + s.grading + "'");
       if (s.scan && !s.residuals.empty()) throw UsageError("--residuals is for one alpha (no --scan)");
-      const bool follows = grading_catalog_entry(s.grading)->follows_profile;
-      if (follows && s.height_profile.empty())
+      const MeasuredInput follows = grading_catalog_entry(s.grading)->follows;
+      if (follows != MeasuredInput::nothing && s.height_profile.empty())
         throw UsageError("--grading " + s.grading + " follows a measured profile: give --height-profile");
-      if (!follows && cli.given("height-profile"))
-        throw UsageError("--height-profile is for --grading measured or fabric");
-      if (s.grading != "measured" && cli.given("profile-quantity"))
-        throw UsageError("--profile-quantity is for --grading measured");
+      if (follows == MeasuredInput::nothing && cli.given("height-profile"))
+        throw UsageError("--height-profile is for --grading " +
+                         grading_names_where(" or ", [](const GradingCatalogEntry& e) { return e.follows_measurement(); }));
+      if (follows != MeasuredInput::quantity && cli.given("profile-quantity"))
+        throw UsageError("--profile-quantity is for --grading " +
+                         grading_names_where(" or ", [](const GradingCatalogEntry& e) { return e.follows == MeasuredInput::quantity; }));
     }
     if ((s.model == "fem" || s.model == "spectral+fem" || s.model == "graded") && !fe_model_available())
       throw UsageError("--model " + s.model + " needs the deal.II build (this orthofit has the spectral model only)");

@@ -18,10 +18,9 @@ namespace granular {
 GradingFamily GradingFamily::named(const std::string& name, MeasuredLayer measured) {
   const GradingCatalogEntry* entry = grading_catalog_entry(name);
   if (!entry) throw std::invalid_argument("unknown grading '" + name + "' (" + names_text() + ")");
-  const bool has = name == "measured" ? bool(measured.quantity) : bool(measured.fabric_c2 && measured.fabric_s2);
-  if (entry->follows_profile && !has)
+  if (!measured.holds(entry->follows))
     throw std::invalid_argument("grading '" + name + "' follows a measured height profile, and none was given");
-  if (!entry->follows_profile && !measured.empty())
+  if (!entry->follows_measurement() && !measured.empty())
     throw std::invalid_argument("grading '" + name + "' takes no height profile");
   GradingFamily f;
   f.name_ = name;

@@ -41,7 +41,7 @@ MeasuredLayer measured_layer() {
 
 // Families that follow a measured layer are made with one, the others without.
 GradingFamily family_named(const std::string& name) {
-  return GradingFamily::named(name, grading_catalog_entry(name)->follows_profile ? measured_layer() : MeasuredLayer{});
+  return GradingFamily::named(name, grading_catalog_entry(name)->follows_measurement() ? measured_layer() : MeasuredLayer{});
 }
 }  // namespace
 

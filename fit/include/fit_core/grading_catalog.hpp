@@ -10,10 +10,16 @@
 
 namespace granular {
 
+// What a family follows of the DEM layer, measured by height (dem-layer
+// micro's micro_profiles.csv): nothing, one quantity the user names
+// (orthofit --profile-quantity), or the two moments of the contact fabric.
+enum class MeasuredInput { nothing, quantity, fabric };
+
 struct GradingCatalogEntry {
   std::string_view name;
   std::size_t n_extra;  // parameters beside the bulk's four
-  bool follows_profile = false;  // needs a measured height profile (GradingFamily::named)
+  MeasuredInput follows = MeasuredInput::nothing;
+  bool follows_measurement() const { return follows != MeasuredInput::nothing; }
 };
 
 inline constexpr std::array<GradingCatalogEntry, 11> grading_catalog{{
@@ -26,8 +32,8 @@ inline constexpr std::array<GradingCatalogEntry, 11> grading_catalog{{
     {"anisotropy", 1},
     {"linear-anisotropy", 2},
     {"skin", 3},
-    {"measured", 1, true},
-    {"fabric", 2, true},
+    {"measured", 1, MeasuredInput::quantity},
+    {"fabric", 2, MeasuredInput::fabric},
 }};
 
 // The entry of `name`; nullptr for a name not in the catalog.
@@ -37,13 +43,19 @@ inline const GradingCatalogEntry* grading_catalog_entry(std::string_view name) {
   return nullptr;
 }
 
+// The names of the entries that `keep` accepts, joined by `separator`.
+template <class Keep>
+std::string grading_names_where(std::string_view separator, Keep keep) {
+  std::string text;
+  for (const GradingCatalogEntry& e : grading_catalog)
+    if (keep(e)) text += (text.empty() ? "" : std::string(separator)) + std::string(e.name);
+  return text;
+}
+
 // The names joined by `separator` ("|" for a deal.II Patterns::Selection);
 // without those that follow a measured profile when `with_followers` is false.
 inline std::string grading_names_joined(std::string_view separator, bool with_followers = true) {
-  std::string text;
-  for (const GradingCatalogEntry& e : grading_catalog)
-    if (with_followers || !e.follows_profile) text += (text.empty() ? "" : std::string(separator)) + std::string(e.name);
-  return text;
+  return grading_names_where(separator, [&](const GradingCatalogEntry& e) { return with_followers || !e.follows_measurement(); });
 }
 
 }  // namespace granular
