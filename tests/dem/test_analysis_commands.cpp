@@ -90,9 +90,11 @@ TEST_F(AnalysisCommands, MicroFromSamplesEqualsMicroFromSnapshots) {
   EXPECT_EQ(back.micro.profile[5].contacts, made.micro.profile[5].contacts);
   EXPECT_EQ(back.micro.profile[5].c2, made.micro.profile[5].c2);
   EXPECT_EQ(back.micro.profile[5].mobilisation, made.micro.profile[5].mobilisation);
-  // A sample of the programs before the contacts by height (5 values a row)
-  // still reads, its fabric by height unknown.
-  {
+  EXPECT_EQ(back.micro.profile[5].above_09, made.micro.profile[5].above_09);
+  // Samples of older programs still read, with what they did not keep
+  // unknown: before the contacts by height (5 values a row) and before the
+  // fraction beyond 0.9 (9 values).
+  for (const int kept : {5, 9}) {
     std::ifstream in(sample);
     std::string text, line;
     while (std::getline(in, line)) {
@@ -100,7 +102,7 @@ TEST_F(AnalysisCommands, MicroFromSamplesEqualsMicroFromSnapshots) {
         std::istringstream words(line);
         std::string word;
         line.clear();
-        for (int k = 0; k < 6 && words >> word; ++k) line += (k ? " " : "") + word;
+        for (int k = 0; k <= kept && words >> word; ++k) line += (k ? " " : "") + word;
       }
       text += line + "\n";
     }
@@ -109,7 +111,8 @@ TEST_F(AnalysisCommands, MicroFromSamplesEqualsMicroFromSnapshots) {
     const MicroSample old = read_micro_sample(old_sample);
     ASSERT_EQ(old.micro.profile.size(), made.micro.profile.size());
     EXPECT_EQ(old.micro.profile[5].phi, made.micro.profile[5].phi);
-    EXPECT_TRUE(std::isnan(old.micro.profile[5].c2));
+    EXPECT_EQ(std::isnan(old.micro.profile[5].c2), kept == 5) << kept;
+    EXPECT_TRUE(std::isnan(old.micro.profile[5].above_09)) << kept;
   }
   ASSERT_EQ(run(run_micro_command, {"micro", snapshot(), snapshot(), "--out", dir_ + "/from_snap", "--no-plot"}), 0);
   ASSERT_EQ(run(run_micro_command, {"micro", sample, sample, "--out", dir_ + "/from_sample", "--no-plot"}), 0);

@@ -105,11 +105,14 @@ TEST(Micro, FabricByHeightCountsTheContactsWhosePointIsInTheBin) {
     EXPECT_EQ(m.profile[b].contacts, b < 6 ? 16 : 8) << b;
     EXPECT_NEAR(m.profile[b].c2, b < 6 ? 0.0 : 1.0, 1e-12) << b;
     EXPECT_NEAR(m.profile[b].s2, 0.0, 1e-12) << b;
-    // Mobilisation by the column of grain i, the same in every row: 0.6625.
+    // Mobilisation by the column of grain i, the same in every row: 0.6625,
+    // half of the contacts beyond 0.9 (columns of 0.95 and 1.0).
     EXPECT_NEAR(m.profile[b].mobilisation, 0.6625, 1e-12) << b;
+    EXPECT_DOUBLE_EQ(m.profile[b].above_09, 0.5) << b;
   }
   EXPECT_EQ(m.profile[11].contacts, 0);
   EXPECT_TRUE(std::isnan(m.profile[11].c2));
+  EXPECT_TRUE(std::isnan(m.profile[11].above_09));
 }
 
 TEST(Micro, TriangularLatticeIsIsotropicToFourthOrderWithZSix) {

@@ -113,10 +113,12 @@ def fabric_by_height(c2, s2):
 
 def profiles(directory):
     _, rows = read_table(os.path.join(directory, "micro_profiles.csv"))
-    # The contacts by height: mobilisation and fabric (samples written before
-    # they were kept lack them).
-    fabric = any(r["quantity"] == "fabric_c2" for r in rows)
-    panels = ("phi", "Z", "mobilisation", "a2", "theta2") if fabric else ("phi", "Z")
+    # The contacts by height: mobilisation and fabric, then the fraction
+    # beyond 0.9 (samples written before they were kept lack them).
+    def kept(q):
+        return any(r["quantity"] == q and not math.isnan(num(r["mean"])) for r in rows)
+    panels = ("phi", "Z") + (("mobilisation", "a2", "theta2") if kept("fabric_c2") else ()) + (
+        ("above_0.9",) if kept("above_0.9") else ())
     fig, axes = plt.subplots(1, len(panels), figsize=(4.5 * len(panels), 4.5), sharey=True, constrained_layout=True)
     for (prep, alpha) in sorted({(r["preparation"], num(r["alpha_deg"])) for r in rows}):
         def column(q):
@@ -130,7 +132,8 @@ def profiles(directory):
             ax.errorbar([values[k][0] for k in y], y, xerr=None if all(math.isnan(e) for e in errors) else errors,
                         marker=".", capsize=2, label=f"{prep} {alpha:g} deg")
     labels = {"phi": "phi", "Z": "Z", "mobilisation": "mobilisation |ft| / (mu fn)", "a2": "fabric anisotropy a2 of the bin's contacts",
-              "theta2": "axis of most contacts theta2 (deg from n toward +t)"}
+              "theta2": "axis of most contacts theta2 (deg from n toward +t)",
+              "above_0.9": "fraction of contacts with |ft| / (mu fn) > 0.9"}
     for ax, q in zip(axes, panels):
         ax.set_xlabel(labels[q])
         ax.grid(alpha=0.3)

@@ -283,6 +283,7 @@ SnapshotMicro analyse_microstructure(const Packing& p, const MicroOptions& o) {
   std::vector<long> count(static_cast<std::size_t>(std::max(bins, 0)), 0), contacts(count.size(), 0),
       fabric_contacts(count.size(), 0);
   std::vector<double> bin_c2(count.size(), 0), bin_s2(count.size(), 0), bin_ratio(count.size(), 0);
+  std::vector<long> bin_above(count.size(), 0);
   for (const ContactSample& c : samples) {
     const double height = c.y - m.base_level;
     if (height < 0 || height >= bins * o.profile_bin) continue;
@@ -291,6 +292,7 @@ SnapshotMicro analyse_microstructure(const Packing& p, const MicroOptions& o) {
     bin_c2[b] += std::cos(2 * c.angle);
     bin_s2[b] += std::sin(2 * c.angle);
     bin_ratio[b] += c.ratio;
+    bin_above[b] += c.ratio > 0.9;
   }
   for (std::size_t k = 0; k < p.grains.size(); ++k) {
     const Grain& g = p.grains[k];
@@ -312,6 +314,7 @@ SnapshotMicro analyse_microstructure(const Packing& p, const MicroOptions& o) {
       row.c2 = bin_c2[static_cast<std::size_t>(b)] / double(row.contacts);
       row.s2 = bin_s2[static_cast<std::size_t>(b)] / double(row.contacts);
       row.mobilisation = bin_ratio[static_cast<std::size_t>(b)] / double(row.contacts);
+      row.above_09 = double(bin_above[static_cast<std::size_t>(b)]) / double(row.contacts);
     }
     m.profile.push_back(row);
   }

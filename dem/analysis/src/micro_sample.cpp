@@ -109,7 +109,8 @@ void write_micro_sample(const std::string& path, const MicroSample& s, const Hea
     write_values(out, "mobilisation_density", m.mobilisation_density);
     write_values(out, "angle_density", m.angle_density);
     for (const ProfileRow& r : m.profile)
-      write_values(out, "profile_row", {r.y_lo, r.y_hi, r.phi, r.Z, double(r.grains), double(r.contacts), r.c2, r.s2, r.mobilisation});
+      write_values(out, "profile_row", {r.y_lo, r.y_hi, r.phi, r.Z, double(r.grains), double(r.contacts), r.c2, r.s2, r.mobilisation,
+                                             r.above_09});
     out << "end\n";
   });
 }
@@ -164,10 +165,12 @@ MicroSample read_micro_sample(const std::string& path) {
     else if (name == "mobilisation_density") m.mobilisation_density = values;
     else if (name == "angle_density") m.angle_density = values;
     else if (name == "profile_row") {
-      // 5 values in the samples written before the contacts by height were kept.
-      if (values.size() != 5 && values.size() != 9) fail("a profile_row needs 5 or 9 values");
+      // 5 values in the samples written before the contacts by height were
+      // kept, 9 in those written before the fraction beyond 0.9 was.
+      if (values.size() != 5 && values.size() != 9 && values.size() != 10) fail("a profile_row needs 5, 9 or 10 values");
       ProfileRow r{values[0], values[1], values[2], values[3], long(values[4])};
-      if (values.size() == 9) r.contacts = long(values[5]), r.c2 = values[6], r.s2 = values[7], r.mobilisation = values[8];
+      if (values.size() >= 9) r.contacts = long(values[5]), r.c2 = values[6], r.s2 = values[7], r.mobilisation = values[8];
+      if (values.size() == 10) r.above_09 = values[9];
       m.profile.push_back(r);
     } else
       fail("unknown line '" + name + "'");

@@ -209,7 +209,8 @@ int micro_main(int argc, const char* const* argv) {
     // axis of most contacts at atan2(s2, c2) / 2 from n toward +t).
     const std::pair<const char*, double ProfileRow::*> quantities[] = {
         {"phi", &ProfileRow::phi},         {"Z", &ProfileRow::Z}, {"fabric_c2", &ProfileRow::c2},
-        {"fabric_s2", &ProfileRow::s2}, {"mobilisation", &ProfileRow::mobilisation}};
+        {"fabric_s2", &ProfileRow::s2}, {"mobilisation", &ProfileRow::mobilisation},
+        {"above_0.9", &ProfileRow::above_09}};
     for (const auto& [name, field] : quantities)
       binned_rows(
           profiles, key, g, bins,

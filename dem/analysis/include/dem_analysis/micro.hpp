@@ -65,9 +65,9 @@ struct FabricFit {
 FabricFit fit_fabric(double c2, double s2, double c4, double s4);
 
 // One height bin.  Its contacts are those whose contact point lies in the
-// bin (the bulk's rule): their fabric <cos 2a>, <sin 2a> and their mean
-// mobilisation |ft| / (mu fn), NaN without contacts (or in a sample written
-// before they were kept).
+// bin (the bulk's rule): their fabric <cos 2a>, <sin 2a>, their mean
+// mobilisation |ft| / (mu fn) and the fraction of them mobilised beyond 0.9,
+// NaN without contacts (or in a sample written before they were kept).
 struct ProfileRow {
   double y_lo = 0, y_hi = 0;  // above the base level
   double phi = 0, Z = 0;
@@ -75,6 +75,7 @@ struct ProfileRow {
   long contacts = 0;
   double c2 = std::numeric_limits<double>::quiet_NaN(), s2 = std::numeric_limits<double>::quiet_NaN();
   double mobilisation = std::numeric_limits<double>::quiet_NaN();
+  double above_09 = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct SnapshotMicro {
