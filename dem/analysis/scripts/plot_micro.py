@@ -119,7 +119,13 @@ def profiles(directory):
         return any(r["quantity"] == q and not math.isnan(num(r["mean"])) for r in rows)
     panels = ("phi", "Z") + (("mobilisation", "a2", "theta2") if kept("fabric_c2") else ()) + (
         ("above_0.9",) if kept("above_0.9") else ())
-    fig, axes = plt.subplots(1, len(panels), figsize=(4.5 * len(panels), 4.5), sharey=True, constrained_layout=True)
+    cols = min(3, len(panels))
+    rows_of_panels = -(-len(panels) // cols)
+    fig, grid = plt.subplots(rows_of_panels, cols, figsize=(4.5 * cols, 4.5 * rows_of_panels), sharey=True,
+                             constrained_layout=True, squeeze=False)
+    axes = grid.ravel()[:len(panels)]
+    for ax in grid.ravel()[len(panels):]:
+        ax.set_visible(False)
     for (prep, alpha) in sorted({(r["preparation"], num(r["alpha_deg"])) for r in rows}):
         def column(q):
             sel = [r for r in rows if r["preparation"] == prep and num(r["alpha_deg"]) == alpha and r["quantity"] == q]
@@ -137,7 +143,8 @@ def profiles(directory):
     for ax, q in zip(axes, panels):
         ax.set_xlabel(labels[q])
         ax.grid(alpha=0.3)
-    axes[0].set_ylabel("height above base (<d>)")
+    for row in grid:
+        row[0].set_ylabel("height above base (<d>)")
     axes[-1].legend(fontsize=8)
     save(fig, os.path.join(directory, "micro_profiles.png"))
 
