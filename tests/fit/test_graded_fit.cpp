@@ -366,6 +366,28 @@ TEST(GradedFit, RecoversASkinOfItsOwnAnisotropyAndAxis) {
   EXPECT_LT(g.chi2, layer.homogeneous.chi2);
 }
 
+// The height of a skin's step is not fixed by the responses.  The truth is
+// the shape the DEM at 16.5 deg gave at 100 packings (data/README.md): a
+// skin over most of the layer (delta 0.7, anisotropy ratio 0.7, turned by
+// -47 deg), i.e. a base layer 0.3 h thick of its own axis; noise a third of
+// the usual.  The search ends below the truth's chi2 (it is sound) at a
+// step more than 3 stated errors higher up, on a bulk of another axis.
+// Measured (seed 17): delta 0.290 +- 0.108, ratio 1.92, rotation -43.4,
+// bulk tau 6.6 deg; chi2 1031.5 against 1197.2 at the truth, 2398.0
+// homogeneous.  A start at delta 0.7 ends at the same optimum.
+TEST(GradedFit, TheHeightOfASkinsStepIsNotFixedByTheResponses) {
+  const OrthotropicMaterial bulk{0.3, 0.6, 0.3, 20};
+  const GradedMaterial truth = GradedMaterial::surface_skin(bulk, 0.7, 0.7, -47.0);
+  SyntheticLayer layer(truth, 0.05, 17);
+  const GradedFitResult g = fit_family(layer, "skin");
+  ASSERT_EQ(g.parameter_names[4], "delta");
+  const double chi2_truth = layer.fem.chi2(truth);
+  std::printf("[ figures  ] delta %.3f +- %.3f; chi2 %.1f against %.1f at the truth, %.1f homogeneous\n",
+              g.parameters[4], g.errors[4], g.chi2, chi2_truth, layer.homogeneous.chi2);
+  EXPECT_LE(g.chi2, chi2_truth);
+  EXPECT_GT(std::abs(g.parameters[4] - 0.7), 3 * g.errors[4]);
+}
+
 // A layer both soft at the surface (linear, r = 0.5) and isotropic there
 // (q = 0), noise a third of the usual: 'linear-anisotropy' recovers the six
 // parameters within 3.5 stated sigma, and, holding 'linear' (q = 1) and
