@@ -15,8 +15,6 @@
 #include "granular_io/progress.hpp"
 #include "granular_io/table.hpp"
 
-#include <dirent.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -33,27 +31,6 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-std::vector<std::string> field_files(const std::string& dir) {
-  std::vector<std::string> files;
-  DIR* d = opendir(dir.c_str());
-  if (!d) throw std::runtime_error(dir + ": cannot open the folder");
-  while (const dirent* e = readdir(d)) {
-    const std::string name = e->d_name;
-    if (name.rfind("fields_theta", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".csv")
-      files.push_back(dir + "/" + name);
-  }
-  closedir(d);
-  std::sort(files.begin(), files.end());
-  if (files.empty()) throw std::runtime_error(dir + ": no fields_theta*.csv (written by dem-layer fields)");
-  return files;
-}
-
-// Header values that every field file of one run shares.
-void require_same(const FieldTable& a, const FieldTable& b, const std::string& key) {
-  if (a.header.get_or(key, "?") != b.header.get_or(key, "?"))
-    throw std::runtime_error(b.path + ": " + key + " differs from " + a.path);
 }
 
 struct Settings {

@@ -1,5 +1,7 @@
 #include "crosscheck_core/field_table.hpp"
 
+#include <dirent.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -72,6 +74,26 @@ FieldTable read_field_table(const std::string& path, const std::vector<std::stri
   if (t.names.empty()) throw std::runtime_error(path + ": no column names (not a table)");
   if (t.rows() == 0) throw std::runtime_error(path + ": no data rows");
   return t;
+}
+
+std::vector<std::string> field_files(const std::string& dir) {
+  std::vector<std::string> files;
+  DIR* d = opendir(dir.c_str());
+  if (!d) throw std::runtime_error(dir + ": cannot open the folder");
+  while (const dirent* e = readdir(d)) {
+    const std::string name = e->d_name;
+    if (name.rfind("fields_theta", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".csv")
+      files.push_back(dir + "/" + name);
+  }
+  closedir(d);
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw std::runtime_error(dir + ": no fields_theta*.csv (written by dem-layer fields)");
+  return files;
+}
+
+void require_same(const FieldTable& a, const FieldTable& b, const std::string& key) {
+  if (a.header.get_or(key, "?") != b.header.get_or(key, "?"))
+    throw std::runtime_error(b.path + ": " + key + " differs from " + a.path);
 }
 
 }  // namespace granular::crosscheck

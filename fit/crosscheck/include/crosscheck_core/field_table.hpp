@@ -26,4 +26,12 @@ struct FieldTable {
 // orthofit's preparation and model): they are checked for shape only and read as NaN.
 FieldTable read_field_table(const std::string& path, const std::vector<std::string>& text_columns = {});
 
+// The response files of a folder written by dem-layer fields
+// (fields_theta*.csv, sorted); throws naming the folder if it cannot be read
+// or holds none.
+std::vector<std::string> field_files(const std::string& dir);
+
+// Throws "B: KEY differs from A" unless both headers hold the same value.
+void require_same(const FieldTable& a, const FieldTable& b, const std::string& key);
+
 }  // namespace granular::crosscheck
