@@ -18,7 +18,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from granular_tables import TableError, plt, read_table, save  # noqa: E402
 
 PANELS = (("tau_deg", r"$\tau$ (deg from $n$)"), ("E2_over_E1", r"$E_2/E_1$"), ("G_over_E1", r"$G/E_1$"),
-          ("nu21", r"$\nu_{21}$"), ("E1", r"$E_1$ / its value at mid-height"), ("relative_residual",
+          ("nu21", r"$\nu_{21}$"), ("E1", r"$E_1$ / its value in the band nearest $n = h/2$"), ("relative_residual",
                                                                                r"$|\sigma - C\varepsilon|/|\sigma|$"))
 
 
@@ -27,7 +27,8 @@ def column(rows, key):
 
 
 def relative_to_middle(rows, values):
-    """E1 divided by its value in the band holding n/h = 0.5 (units differ between DEM and control)."""
+    """E1 divided by its value in the band nearest n/h = 0.5 (the lower of two as near; units differ
+    between DEM and control)."""
     mid = min(range(len(rows)), key=lambda i: abs(float(rows[i]["n_mid"]) - 0.5))
     return [v / values[mid] for v in values]
 
@@ -50,7 +51,8 @@ def main(argv):
         control = read_table(control_path)[1] if os.path.exists(control_path) else []
         colour = colours[k % len(colours)]
         n = column(rows, "n_mid")
-        label = f"{header.get('preparation', '?')} {header.get('alpha_deg', '?')} deg ({header.get('packings', '?')})"
+        label = (f"{header.get('preparation', '?')} {header.get('alpha_deg', '?')} deg, w {header.get('w_over_d', '?')}"
+                 f" ({header.get('packings', '?')})")
         for ax, (key, name) in zip(axes, PANELS):
             values = column(rows, key)
             errors = column(rows, key + "_err") if key + "_err" in rows[0] else [0.0] * len(rows)
@@ -69,11 +71,12 @@ def main(argv):
     for ax in axes[::3]:
         ax.set_ylabel("n/h (band centre)")
     axes[0].set_ylim(0, 1)
-    axes[0].legend(fontsize=7, loc="best")
-    fig.suptitle(f"Local stiffness by height from the coarse-grained fields, w = {header.get('w_over_d', '?')} <d> "
-                 f"(points: DEM, jackknife errors; dashed: the fitted homogeneous layer through the same kernel)",
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", ncol=min(len(labels), 5), fontsize=8, bbox_to_anchor=(0.5, 0.955))
+    fig.suptitle("Local stiffness by height from the coarse-grained fields, kernel w in <d> "
+                 "(points: DEM, jackknife errors; dashed: the fitted homogeneous layer through the same kernel)",
                  fontsize=9)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.92))
     save(fig, out)
     return 0
 
