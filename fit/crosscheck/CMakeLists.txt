@@ -10,4 +10,4 @@ target_link_libraries(crosscheck PRIVATE crosscheck_core)
 
 # local-stiffness: the stiffness by band of height read from the same fields.
 add_executable(local-stiffness app/local_stiffness.cpp)
-target_link_libraries(local-stiffness PRIVATE crosscheck_core)
+target_link_libraries(local-stiffness PRIVATE crosscheck_core fit_core)

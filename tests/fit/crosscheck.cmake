@@ -22,3 +22,26 @@ fit_cli_test(local_stiffness_cli_missing_fields EXIT 1 ONE_LINE_ERROR
 fit_cli_test(local_stiffness_cli_bad_bands EXIT 2 ONE_LINE_ERROR
              OUTPUT "local-stiffness: error: --bands must increase within \\[0, 1\\]" ABSENT ${ls_out}/bands
              COMMAND $<TARGET_FILE:local-stiffness> ${ls_out} --bands 0.5,0.3 --out ${ls_out}/bands)
+# local-stiffness end to end: the fields of the two shipped GG 10 deg packings
+# (dem-layer fields, two theta, about 4 s each), their bands, the control and
+# the base profiles' prediction.  The fitted layer's chi2 on data/dem/GG_alpha10
+# is orthofit's own (data/dem/scan_GG.csv: chi2_per_dof 8.391 over 3130 - 4, so
+# 8.380 per point).
+foreach(r 0 1)
+  fit_cli_test(local_stiffness_fields_r${r} EXIT 0 OUTPUT "wrote .*fields_theta\\+030.csv"
+               COMMAND $<TARGET_FILE:dem-layer> fields ${PROJECT_SOURCE_DIR}/data/dem/GG_alpha10/snapshots/r00000${r}.snap
+                       --theta -30,30 --w 3 --w-n 3 --step 1 --out ${ls_out}/fields/r${r})
+  set_tests_properties(local_stiffness_fields_r${r} PROPERTIES FIXTURES_SETUP local_stiffness_fields)
+endforeach()
+fit_cli_test(local_stiffness_end_to_end EXIT 0
+             OUTPUT "GG alpha 10, 2 packings, w = 3 <d>.*0.10-0.30: tau.*base profiles, layered: chi2 / point.*fitted homogeneous: chi2 / point 8\\.38 "
+             COMMAND $<TARGET_FILE:local-stiffness> ${ls_out}/fields/r0 ${ls_out}/fields/r1
+                     --fit ${PROJECT_SOURCE_DIR}/data/dem/scan_GG.csv --profiles ${PROJECT_SOURCE_DIR}/data/dem/GG_alpha10
+                     --out ${ls_out}/end_to_end --no-plot --quiet)
+fit_cli_test(local_stiffness_cli_profiles_of_another_alpha EXIT 1 ONE_LINE_ERROR
+             OUTPUT "local-stiffness: error: .*GG_alpha00: its profiles are of GG alpha 0, the fields of GG alpha 10"
+             ABSENT ${ls_out}/other_alpha
+             COMMAND $<TARGET_FILE:local-stiffness> ${ls_out}/fields/r0 ${ls_out}/fields/r1
+                     --profiles ${PROJECT_SOURCE_DIR}/data/dem/GG_alpha00 --out ${ls_out}/other_alpha --quiet)
+set_tests_properties(local_stiffness_end_to_end local_stiffness_cli_profiles_of_another_alpha
+                     PROPERTIES FIXTURES_REQUIRED local_stiffness_fields)

@@ -5,13 +5,18 @@
 // the orthotropic material nearest to it, with jackknife errors.  With --fit,
 // the fitted homogeneous layer (FE) seen through the same kernel, grid and
 // bands: what the kernel cut by the base and the surface does on its own, the
-// baseline any variation with height is read against.
+// baseline any variation with height is read against.  With --profiles, the
+// DEM's base profiles against the layer stacked from the bands' materials,
+// with no parameter fitted: does the stiffness inside predict the responses?
 #include "crosscheck_core/comparison.hpp"
 #include "crosscheck_core/field_table.hpp"
 #include "crosscheck_core/fitted_material.hpp"
 #include "crosscheck_core/local_stiffness.hpp"
 
 #include "fem_fe/fe_layer.hpp"
+#include "fit_core/fit_models.hpp"
+#include "fit_core/misfit.hpp"
+#include "fit_core/profile_set.hpp"
 #include "granular_io/atomic_file.hpp"
 #include "granular_io/command_line.hpp"
 #include "granular_io/plot.hpp"
@@ -20,6 +25,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,7 +35,7 @@ using namespace granular::crosscheck;
 namespace {
 
 struct Settings {
-  std::string fit, out;
+  std::string fit, out, profiles;
   std::vector<double> bands{0.1, 0.3, 0.5, 0.7, 0.9};
   double t_max = 1.5, exclude_radius = 0.3;
   int points = 5;
@@ -116,6 +122,10 @@ int local_stiffness_main(int argc, const char* const* argv) {
   cl.option("exclude-radius", "leave out points closer than this to the load, h", s.exclude_radius);
   cl.option("fit", "orthofit JSON (single fit or scan) or scan table: the homogeneous layer of the control", s.fit);
   cl.option("points", "Gauss points per direction per FE cell for the control's smoothing", s.points);
+  cl.option("profiles",
+            "the DEM's base profiles of this alpha (folder of profile_theta*.csv): chi2 of the layer stacked from the "
+            "bands (no parameter fitted), of the band nearest mid-height alone, and of the --fit layer",
+            s.profiles);
   cl.flag("no-plot", "do not draw local_stiffness.png", s.no_plot);
   cl.flag("quiet", "no progress lines on stderr", s.quiet);
   if (!cl.parse(argc, argv)) return 0;
@@ -147,6 +157,16 @@ int local_stiffness_main(int argc, const char* const* argv) {
   const double alpha = hd.number("alpha_deg");
   OrthotropicMaterial material;
   if (!s.fit.empty()) material = read_fitted_material(s.fit, alpha);
+  std::optional<ProfileSet> profiles;
+  if (!s.profiles.empty()) {
+    profiles.emplace(ProfileSet::load({s.profiles}));
+    if (std::abs(profiles->alpha_deg() - alpha) > 1e-9 || profiles->preparation() != hd.get_or("preparation", "?"))
+      throw std::runtime_error(s.profiles + ": its profiles are of " + profiles->preparation() + " alpha " +
+                               format_double(profiles->alpha_deg()) + ", the fields of " +
+                               hd.get_or("preparation", "?") + " alpha " + format_double(alpha));
+    if (profiles->load_depth_over_h() != 0)
+      throw std::runtime_error(s.profiles + ": a load below the surface (the layered FE model loads the surface)");
+  }
 
   // Per packing and band.
   const std::size_t nb = s.bands.size() - 1;
@@ -204,6 +224,38 @@ int local_stiffness_main(int argc, const char* const* argv) {
     for (const auto& c : control_bands) control.push_back(ensemble_stiffness({c.C}));
   }
 
+  // The base profiles predicted by the layer of the bands' materials: each
+  // band's from its lower edge to the next band's (the first from the base,
+  // the last to the surface), E1 as measured (in kn).
+  struct Prediction {
+    std::string model, description;
+    double chi2 = 0;
+  };
+  std::vector<Prediction> predictions;
+  std::vector<Profile> predicted;
+  if (profiles) {
+    std::vector<OrthotropicReading> bands;
+    for (const auto& e : ensemble) bands.push_back(e.reading);
+    const GradedMaterial stacked = stacked_layers(s.bands, bands);
+    std::size_t mid = 0;
+    for (std::size_t b = 0; b < nb; ++b)
+      if (std::abs(0.5 * (s.bands[b] + s.bands[b + 1]) - 0.5) < std::abs(0.5 * (s.bands[mid] + s.bands[mid + 1]) - 0.5))
+        mid = b;
+    ProfileMisfit misfit(*profiles, layer_model_factory("fem"));
+    const ProgressHeartbeat beat("local-stiffness: FE base profiles of the layered and homogeneous layers", progress);
+    predictions.push_back({"layered", stacked.describe(), misfit.chi2(stacked)});
+    predicted = misfit.model_profiles(stacked);
+    const OrthotropicMaterial middle = ensemble[mid].reading.material;
+    predictions.push_back({"mid-band homogeneous", middle.describe(), misfit.chi2(middle)});
+    if (!s.fit.empty()) {
+      std::vector<OrthotropicReading> unbiased;
+      for (std::size_t b = 0; b < nb; ++b) unbiased.push_back(less_kernel_bias(bands[b], control[b].reading, material));
+      const GradedMaterial corrected = stacked_layers(s.bands, unbiased);
+      predictions.push_back({"layered less kernel bias", corrected.describe(), misfit.chi2(corrected)});
+      predictions.push_back({"fitted homogeneous", material.describe(), misfit.chi2(material)});
+    }
+  }
+
   Header out;
   out.set("kind", "local-stiffness-by-height");
   out.set("preparation", hd.get_or("preparation", "?"));
@@ -257,6 +309,32 @@ int local_stiffness_main(int argc, const char* const* argv) {
     t.write(s.out + "/continuum_control.csv");
   }
 
+  if (profiles) {
+    const double n_points = double(profiles->n_points());
+    Header h = out;
+    h.set("profiles", s.profiles);
+    h.set("n_points", n_points);
+    h.set("layers", "each band's material from its lower edge to the next band's; the first from the base, the last "
+                    "to the surface; E1 as measured");
+    h.set("chi2_per_point", "chi2 / n_points: no parameter is fitted (orthofit's chi2_per_dof divides by n_points - 4)");
+    Table t(h, {"model", "chi2", "chi2_per_point", "material"});
+    for (const Prediction& p : predictions)
+      t.row().add(p.model).add(p.chi2).add(p.chi2 / n_points).add(p.description);
+    t.write(s.out + "/prediction.csv");
+    make_directories(s.out + "/predicted");
+    for (auto& p : predicted) {
+      Header ph;
+      for (const char* key : {"kind", "preparation", "alpha_deg", "theta_deg", "h_over_d", "width_over_h",
+                              "load_width_over_h", "cg_kernel", "w_over_d", "F0_over_mg", "load_part"})
+        if (p.header.has(key)) ph.set(key, p.header.get(key));
+      ph.set("source", "fem, layered from local-stiffness bands (no fit)");
+      ph.set("material", predictions[0].description);
+      ph.set("command", cl.invocation());
+      p.header = ph;
+      write_profile(s.out + "/predicted/" + profile_file_name(p.header.number("theta_deg")), p);
+    }
+  }
+
   std::printf("%s alpha %g, %zu packings, w = %g <d>: by band of n/h, the nearest orthotropic material%s\n",
               hd.get_or("preparation", "?").c_str(), alpha, packings.size(), hd.number("w_over_d"),
               s.fit.empty() ? "" : " [control: the fitted homogeneous layer through the same kernel]");
@@ -272,6 +350,9 @@ int local_stiffness_main(int argc, const char* const* argv) {
     }
     std::printf("\n");
   }
+  for (const Prediction& p : predictions)
+    std::printf("  base profiles, %s: chi2 / point %.2f (%s)\n", p.model.c_str(), p.chi2 / double(profiles->n_points()),
+                p.description.c_str());
   if (!s.no_plot)
     run_plot_script("fit/crosscheck/scripts/plot_local_stiffness.py", {s.out + "/local_stiffness.png", s.out});
   return 0;

@@ -186,4 +186,24 @@ EnsembleStiffness ensemble_stiffness(const std::vector<Matrix3>& per_packing) {
   return e;
 }
 
+GradedMaterial stacked_layers(const std::vector<double>& edges, const std::vector<OrthotropicReading>& bands) {
+  if (bands.empty() || edges.size() != bands.size() + 1)
+    throw std::invalid_argument("local stiffness: stacked layers need one more band edge than bands");
+  std::vector<DepthModuli> layers;
+  for (const auto& b : bands) layers.push_back(DepthModuli::of(b.material, b.E1));
+  return GradedMaterial::layered(std::vector<double>(edges.begin() + 1, edges.end() - 1), layers);
+}
+
+OrthotropicReading less_kernel_bias(const OrthotropicReading& reading, const OrthotropicReading& control,
+                                    const OrthotropicMaterial& fitted) {
+  const OrthotropicMaterial& d = reading.material;
+  const OrthotropicMaterial& c = control.material;
+  OrthotropicReading out = reading;
+  out.material = {d.G_over_E1 - (c.G_over_E1 - fitted.G_over_E1), d.E2_over_E1 * fitted.E2_over_E1 / c.E2_over_E1,
+                  d.nu21 - (c.nu21 - fitted.nu21),
+                  reduce_axis_angle_deg(d.tau_deg - reduce_axis_angle_deg(c.tau_deg - fitted.tau_deg))};
+  out.E1 = reading.E1 / control.E1;
+  return out;
+}
+
 }  // namespace granular::crosscheck

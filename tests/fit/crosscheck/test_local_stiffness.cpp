@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 namespace granular {
 namespace {
@@ -248,6 +249,39 @@ TEST(LocalStiffness, EnsembleErrorsAreThoseOfTheSpread) {
   EXPECT_GT(wrap.tau_deg_error, 0.5);
   EXPECT_LT(wrap.tau_deg_error, 1.5);
   EXPECT_TRUE(std::isnan(crosscheck::ensemble_stiffness({c}).tau_deg_error));
+}
+
+TEST(LocalStiffness, BandsStackIntoLayersFromTheBaseToTheSurface) {
+  // Three bands 0.1-0.3-0.7-0.9: the first reaches down to the base, the last
+  // up to the surface, the interfaces at the inner edges 0.3 and 0.7.
+  const OrthotropicMaterial a{0.3, 0.6, 0.25, -40}, b{0.35, 0.7, 0.2, -50}, c{0.4, 0.8, 0.3, -20};
+  const std::vector<crosscheck::OrthotropicReading> bands{{a, 0.8, 0}, {b, 0.6, 0}, {c, 0.5, 0}};
+  const GradedMaterial layers = crosscheck::stacked_layers({0.1, 0.3, 0.7, 0.9}, bands);
+  EXPECT_EQ(layers.interfaces(), (std::vector<double>{0.3, 0.7}));
+  for (const auto& [n, m, E1] : {std::tuple{0.0, a, 0.8}, std::tuple{0.29, a, 0.8}, std::tuple{0.31, b, 0.6},
+                                 std::tuple{0.69, b, 0.6}, std::tuple{0.71, c, 0.5}, std::tuple{1.0, c, 0.5}}) {
+    const DepthModuli d = layers.at(n);
+    EXPECT_NEAR(d.E1, E1, 1e-12) << n;
+    expect_material(d.material(), m, 1e-12, 1e-12, "layer");
+  }
+  EXPECT_THROW(crosscheck::stacked_layers({0.1, 0.9}, bands), std::invalid_argument);
+}
+
+TEST(LocalStiffness, KernelBiasIsTheControlsDeviationFromTheFit) {
+  const OrthotropicMaterial fitted{0.33, 0.62, 0.27, -44};
+  const crosscheck::OrthotropicReading control{{0.29, 0.57, 0.25, -31.4}, 1.16, 0};
+  // A reading equal to the control is the fitted material, E1 that of the fit.
+  const auto same = crosscheck::less_kernel_bias(control, control, fitted);
+  expect_material(same.material, fitted, 1e-12, 1e-12, "control");
+  EXPECT_NEAR(same.E1, 1.0, 1e-12);
+  // A reading 10 deg beyond the control and 0.05 more in E2/E1 keeps those offsets.
+  const crosscheck::OrthotropicReading dem{{0.30, 0.57 * 1.05, 0.22, -41.4}, 0.8, 0};
+  const auto r = crosscheck::less_kernel_bias(dem, control, fitted);
+  EXPECT_NEAR(r.material.tau_deg, -54.0, 1e-12);
+  EXPECT_NEAR(r.material.E2_over_E1, 0.62 * 1.05, 1e-12);
+  EXPECT_NEAR(r.material.G_over_E1, 0.34, 1e-12);
+  EXPECT_NEAR(r.material.nu21, 0.24, 1e-12);
+  EXPECT_NEAR(r.E1, 0.8 / 1.16, 1e-12);
 }
 
 }  // namespace

@@ -8,7 +8,8 @@
 #pragma once
 
 #include "crosscheck_core/comparison.hpp"  // GridPoints
-#include "fem_models/orthotropic.hpp"      // Matrix3, OrthotropicMaterial
+#include "fem_models/graded_material.hpp"
+#include "fem_models/orthotropic.hpp"  // Matrix3, OrthotropicMaterial
 
 #include <vector>
 
@@ -69,5 +70,18 @@ struct EnsembleStiffness {
   std::size_t packings = 0;
 };
 EnsembleStiffness ensemble_stiffness(const std::vector<Matrix3>& per_packing);
+
+// The layer stacked from the readings of contiguous bands (edges: one more
+// than readings, increasing): each band's material from its lower edge to the
+// next band's, the first from the base, the last to the surface; E1 as read.
+GradedMaterial stacked_layers(const std::vector<double>& edges, const std::vector<OrthotropicReading>& bands);
+
+// A reading less the bias of the kernel, to first order: the deviation of the
+// control (the fitted homogeneous layer read through the same kernel and band)
+// from the fitted material, taken off in G/E1, nu21 and tau, and as a factor in
+// E2/E1 and E1 (the control's E1 is in units of the fitted E1).  A reading
+// equal to the control gives the fitted material, E1 = 1 of the control's.
+OrthotropicReading less_kernel_bias(const OrthotropicReading& reading, const OrthotropicReading& control,
+                                    const OrthotropicMaterial& fitted);
 
 }  // namespace granular::crosscheck
