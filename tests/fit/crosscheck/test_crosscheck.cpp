@@ -3,10 +3,10 @@
 // modulus of the triangular lattice, and the fit files it reads.
 #include "crosscheck_core/comparison.hpp"
 #include "crosscheck_core/fitted_material.hpp"
+#include "lattice_layer.hpp"
 
 #include "dem_analysis/coarse_fields.hpp"
 #include "dem_analysis/linear_response.hpp"
-#include "dem_analysis/synthetic_packing.hpp"
 #include "fem_fe/fe_layer.hpp"
 #include "fem_fe/layer_modes.hpp"
 
@@ -94,31 +94,21 @@ TEST(Crosscheck, TriangularLatticeGivesItsYoungModulus) {
   // (spacing d): E = 4 mu (lambda + mu) / (lambda + 2 mu) = 1.61658 kn,
   // nu = lambda / (lambda + 2 mu) = 1/15.  Its displacement field under a
   // point force, against the FE layer of that material, gives E1/kn.
-  dem::LatticePackingOptions o;
-  o.columns = 126;
-  o.rows = 20;
-  o.radius_min = o.radius_max = 0.51;
-  o.jitter = 0;
-  dem::Packing p = dem::triangular_lattice_packing(o);
-  for (auto& g : p.grains) g.y -= 0.5;  // base grain centres at n = 0
-  // Thickness: the top row's strip of sqrt(3)/2 ends a quarter spacing above it.
-  const double h = (o.rows + 0.5) * std::sqrt(3.0) / 2;
-  const std::size_t loaded = std::size_t(o.rows) * o.columns + o.columns / 2;
+  const test::LatticeLayer lattice = test::triangular_lattice_layer();
+  const dem::Packing& p = lattice.packing;
+  const double h = lattice.h;
+  const std::size_t loaded = lattice.loaded;
   const dem::LinearResponse r = dem::linear_response(p, loaded, 0.0, -1.0);
   const dem::FieldGrid grid = dem::FieldGrid::covering(p.width, h, 1.0);
   const FieldKernel kernel_d(3.0, 3.0, p.width);
   const auto u = dem::coarse_displacement(p, grid, p.grains[loaded].x, kernel_d, r.ux, r.uy,
                                           std::vector<bool>(p.grains.size(), true));
-  crosscheck::GridPoints points;
-  points.nt = grid.nt;
+  const crosscheck::GridPoints points = test::points_in_h(grid, h);
   std::vector<double> dem_t, dem_n;
-  for (std::size_t j = 0; j < grid.nn; ++j)
-    for (std::size_t i = 0; i < grid.nt; ++i) {
-      points.t.push_back(grid.t(i) / h);
-      points.n.push_back(grid.n(j) / h);
-      dem_t.push_back(u.u_t[j * grid.nt + i] * p.law.kn);  // F0 = 1: units F0/kn
-      dem_n.push_back(u.u_n[j * grid.nt + i] * p.law.kn);
-    }
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    dem_t.push_back(u.u_t[k] * p.law.kn);  // F0 = 1: units F0/kn
+    dem_n.push_back(u.u_n[k] * p.law.kn);
+  }
   const double lambda = std::sqrt(3.0) / 4 * 0.25, mu = std::sqrt(3.0) / 4 * 1.75;
   const double E = 4 * mu * (lambda + mu) / (lambda + 2 * mu), nu = lambda / (lambda + 2 * mu);
   FiniteElementLayer fe(LayerGeometry{p.width / h, 0.0});

@@ -3,10 +3,9 @@
 // homogeneous FE layer seen through the DEM's kernel (its material in mid-layer),
 // the triangular lattice's analytic isotropic moduli, and the ensemble's errors.
 #include "crosscheck_core/local_stiffness.hpp"
+#include "lattice_layer.hpp"
 
-#include "dem_analysis/coarse_fields.hpp"
 #include "dem_analysis/linear_response.hpp"
-#include "dem_analysis/synthetic_packing.hpp"
 #include "fem_fe/fe_layer.hpp"
 
 #include <gtest/gtest.h>
@@ -141,14 +140,7 @@ TEST(LocalStiffness, HomogeneousLayerThroughTheDemKernelGivesItsMaterialInMidLay
   const OrthotropicMaterial m{0.33, 0.62, 0.27, -44};
   FiniteElementLayer fe(LayerGeometry{width, 0.0});
   fe.base_response(m, {0.0});
-  const dem::FieldGrid dg = dem::FieldGrid::covering(width * h, h, 0.5);
-  GridPoints g;
-  g.nt = dg.nt;
-  for (std::size_t j = 0; j < dg.nn; ++j)
-    for (std::size_t i = 0; i < dg.nt; ++i) {
-      g.t.push_back(dg.t(i) / h);
-      g.n.push_back(dg.n(j) / h);
-    }
+  const GridPoints g = test::points_in_h(dem::FieldGrid::covering(width * h, h, 0.5), h);
   const FieldKernel kernel(3.0 / h, 3.0 / h, width);
   std::vector<crosscheck::SmoothedFields> fields;
   for (double theta : {-60.0, -30.0, 0.0, 30.0, 60.0})
@@ -174,28 +166,17 @@ TEST(LocalStiffness, TriangularLatticeHasItsAnalyticIsotropicModuli) {
   // mid-layer.  h = 17.8 <d>: the band 0.35-0.65 h is 6.2 <d> from the ends,
   // 3 w for w = 2 <d>.  (At w = 3 <d> the cut kernel reads E2/E1 0.952 and
   // E1/kn 1.681; with 40 rows at w = 3 <d>, 0.9997 and 1.617.)
-  dem::LatticePackingOptions o;
-  o.columns = 126;
-  o.rows = 20;
-  o.radius_min = o.radius_max = 0.51;
-  o.jitter = 0;
-  dem::Packing p = dem::triangular_lattice_packing(o);
-  for (auto& gr : p.grains) gr.y -= 0.5;
-  const double h = (o.rows + 0.5) * std::sqrt(3.0) / 2;
-  const std::size_t loaded = std::size_t(o.rows) * o.columns + o.columns / 2;
+  const test::LatticeLayer lattice = test::triangular_lattice_layer();
+  const dem::Packing& p = lattice.packing;
+  const double h = lattice.h;
+  const std::size_t loaded = lattice.loaded;
   const dem::FieldGrid grid = dem::FieldGrid::covering(p.width, h, 0.5);
   const FieldKernel kernel(2.0, 2.0, p.width);
   struct Fields {
     std::vector<double> u_t, u_n, tt, nn, tn;
   };
   std::vector<Fields> fields;
-  GridPoints g;
-  g.nt = grid.nt;
-  for (std::size_t j = 0; j < grid.nn; ++j)
-    for (std::size_t i = 0; i < grid.nt; ++i) {
-      g.t.push_back(grid.t(i) / h);
-      g.n.push_back(grid.n(j) / h);
-    }
+  const GridPoints g = test::points_in_h(grid, h);
   for (double theta : {-45.0, 0.0, 45.0}) {
     const double th = theta * pi / 180;
     const dem::LinearResponse r = dem::linear_response(p, loaded, std::sin(th), -std::cos(th));
