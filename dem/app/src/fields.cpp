@@ -34,6 +34,7 @@ struct FieldsSettings {
   std::vector<double> theta_deg{0.0};
   double F0 = 1, w = 6, w_n = 6, step = 1, at = NAN;
   int modes = 0;
+  bool prestress = false;  // the geometric stiffness of the contact forces (as respond --method linear --prestress)
 };
 
 // What the grid, the kernel and the layer share: every output table's header.
@@ -98,6 +99,8 @@ int fields_main(int argc, const char* const* argv) {
   cl.option("step", "grid spacing, <d>", s.step);
   cl.option("at", "load target along t, <d> (default: width / 2); the loaded grain is chosen as by respond", s.at);
   cl.option("modes", "also the K lowest vibration modes and their fields (0: none)", s.modes);
+  cl.flag("prestress", "include the geometric stiffness of the contact forces (as respond --method linear --prestress)",
+          s.prestress);
   cl.option("out", "output folder", out);
   ProgressArgs progress;
   progress.declare(cl);
@@ -138,6 +141,7 @@ int fields_main(int argc, const char* const* argv) {
 
   Header base = fields_header(p, inputs[0], s, h, grid, cl.invocation());
   base.set("method", "linear");
+  base.set("prestress", s.prestress ? "true" : "false");
   base.set("F0_over_mg", s.F0);
   base.set("loaded_grain_id", loaded.id);
   base.set("load_t_over_d", loaded.x);
@@ -152,7 +156,9 @@ int fields_main(int argc, const char* const* argv) {
     const double theta = s.theta_deg[done];
     const auto start = std::chrono::steady_clock::now();
     const double th = theta * pi / 180;
-    const LinearResponse r = linear_response(p, load.grain, s.F0 * std::sin(th), -s.F0 * std::cos(th));
+    StiffnessOptions stiffness;
+    stiffness.prestress = s.prestress;
+    const LinearResponse r = linear_response(p, load.grain, s.F0 * std::sin(th), -s.F0 * std::cos(th), stiffness);
     const DisplacementField u = coarse_displacement(p, grid, loaded.x, kernel, r.ux, r.uy, counts);
     const StressField sigma = coarse_stress(p, grid, loaded.x, kernel, r.dfn, r.dft);
     const double u_unit = s.F0 / p.law.kn, s_unit = s.F0 / h;
