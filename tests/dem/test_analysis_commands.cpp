@@ -203,15 +203,16 @@ TEST_F(AnalysisCommands, FieldsWritesItsTablesAndRefusesBadInput) {
   EXPECT_NE(table.find("# command: dem-layer fields"), std::string::npos);
   EXPECT_NE(table.find("t_over_h,n_over_h,u_t,u_n,sigma_tt,sigma_nn,sigma_tn,density"), std::string::npos);
   EXPECT_NE(table.find("# prestress: false"), std::string::npos);
-  // With the geometric stiffness: said in the header; the lattice carries no
-  // contact force, so its geometric terms vanish and the fields are the same.
+  // With the geometric stiffness: said in the header, and the response
+  // differs (the lattice's contacts overlap and carry forces, so the
+  // geometric terms -(fn/r) t t^T do not vanish; the flag is wired through).
   ASSERT_EQ(run(run_fields_command, {"fields", snapshot(), "--theta", "0,30", "--w", "2", "--w-n", "2", "--prestress",
                                      "--out", out + "_prestress"}),
             0);
   const std::string with = read(out + "_prestress/fields_theta+030.csv");
   EXPECT_NE(with.find("# prestress: true"), std::string::npos);
   const auto rows = [](const std::string& t) { return t.substr(t.find("t_over_h,n_over_h")); };
-  EXPECT_EQ(rows(with), rows(table));
+  EXPECT_NE(rows(with), rows(table));
   // Bad input: non-zero exit, no output folder.
   const std::string bad = dir_ + "/bad";
   EXPECT_EQ(run(run_fields_command, {"fields", snapshot(), "--theta", "90", "--out", bad}), 2);
