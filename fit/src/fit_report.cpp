@@ -189,19 +189,21 @@ void write_scan_table(std::ostream& out, const std::vector<FitRun>& runs, const 
   }
 }
 
+Header model_profile_header(const Header& data, const std::string& source) {
+  Header h;
+  h.set("kind", "stress-response-profile");
+  h.set("source", source);
+  for (const char* key : {"preparation", "alpha_deg", "theta_deg", "h_over_d", "width_over_h", "load_width_over_h",
+                          "cg_kernel", "w_over_d", "F0_over_mg", "load_part"})
+    if (data.has(key)) h.set(key, data.get(key));
+  return h;
+}
+
 std::vector<Profile> fitted_profiles(ProfileMisfit& record, const FitRun& run) {
   auto profiles = record.model_profiles(run.result.material);
   const Parameters p = parameters_of(run.result.material);
   for (std::size_t i = 0; i < profiles.size(); ++i) {
-    // The data's geometry, coarse graining and load part (so a fitted R_t reads
-    // back at theta 90), not its ensemble or synthetic keys.
-    const Header& d = profiles[i].header;
-    Header h;
-    h.set("kind", "stress-response-profile");
-    h.set("source", run.result.model);
-    for (const char* key : {"preparation", "alpha_deg", "theta_deg", "h_over_d", "width_over_h", "load_width_over_h",
-                            "cg_kernel", "w_over_d", "F0_over_mg", "load_part"})
-      if (d.has(key)) h.set(key, d.get(key));
+    Header h = model_profile_header(profiles[i].header, run.result.model);
     h.set("load_depth_over_h", run.load_depth_over_h);
     h.set("fit_of", run.inputs.at(i));
     for (int a = 0; a < 4; ++a) h.set(std::string("fit_") + parameter_names[a], p[a]);

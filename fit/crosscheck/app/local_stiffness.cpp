@@ -15,6 +15,7 @@
 
 #include "fem_fe/fe_layer.hpp"
 #include "fit_core/fit_models.hpp"
+#include "fit_core/fit_report.hpp"
 #include "fit_core/misfit.hpp"
 #include "fit_core/profile_set.hpp"
 #include "granular_io/atomic_file.hpp"
@@ -323,11 +324,7 @@ int local_stiffness_main(int argc, const char* const* argv) {
     t.write(s.out + "/prediction.csv");
     make_directories(s.out + "/predicted");
     for (auto& p : predicted) {
-      Header ph;
-      for (const char* key : {"kind", "preparation", "alpha_deg", "theta_deg", "h_over_d", "width_over_h",
-                              "load_width_over_h", "cg_kernel", "w_over_d", "F0_over_mg", "load_part"})
-        if (p.header.has(key)) ph.set(key, p.header.get(key));
-      ph.set("source", "fem, layered from local-stiffness bands (no fit)");
+      Header ph = model_profile_header(p.header, "fem, layered from local-stiffness bands (no fit)");
       ph.set("material", predictions[0].description);
       ph.set("command", cl.invocation());
       p.header = ph;

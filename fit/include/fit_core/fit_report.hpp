@@ -40,6 +40,12 @@ void write_scan_table(std::ostream& out, const std::vector<FitRun>& runs, const 
 // graded scan table starts with them).
 extern const char* const scan_table_columns;
 
+// The header of a model profile read beside a data profile: kind
+// stress-response-profile, `source`, and the data's geometry, coarse graining
+// and load part (so that a fitted R_t reads back at theta 90), not its
+// ensemble or synthetic keys.
+Header model_profile_header(const Header& data, const std::string& source);
+
 // The fitted model profiles with the data's header, source = the model of
 // record, and the fitted parameters and command added.
 std::vector<Profile> fitted_profiles(ProfileMisfit& record, const FitRun& run);
